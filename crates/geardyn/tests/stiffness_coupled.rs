@@ -5,9 +5,9 @@
 use geardyn::geometry::GearPairSpec;
 use geardyn::geometry::{GearPair, Which};
 use geardyn::stiffness::{
-    annulus_torsion, cantilever_compliance, depth_approach, influence_at, CoupledModel,
-    CoupledParams, FoundationGeometry, GaussLegendre, GearBody, LineContact, LoadPoint, MeshModel,
-    Section, StiffnessParams,
+    annulus_torsion, cantilever_compliance, depth_approach, influence_at, virtual_spur_pair,
+    CoupledModel, CoupledParams, FoundationGeometry, GaussLegendre, GearBody, LineContact,
+    LoadPoint, MeshModel, Section, StiffnessParams, ToothSection,
 };
 
 fn section_params() -> StiffnessParams {
@@ -777,7 +777,8 @@ fn coupled_helical_against_3d_fe() {
             axial_correction: false,
             ..StiffnessParams::default()
         };
-        let model = CoupledModel::new(&pair, &params, &CoupledParams::default()).unwrap();
+        let model =
+            CoupledModel::new(&pair, &params, &with_section(ToothSection::Transverse)).unwrap();
         let paper = MeshModel::new(&pair, &params).unwrap();
         let mut errors = Vec::new();
         for &(a, np, t, k_fe, _) in &rows {
@@ -814,7 +815,7 @@ fn coupled_helical_against_3d_fe() {
     // of the size of the face-width effect here.
     let params = StiffnessParams::default();
     assert!(params.axial_correction && params.slices == 8);
-    let model = CoupledModel::new(&pair, &params, &CoupledParams::default()).unwrap();
+    let model = CoupledModel::new(&pair, &params, &with_section(ToothSection::Transverse)).unwrap();
     let cos2 = pair.base_helix_angle.cos().powi(2);
     let mut errors = Vec::new();
     for (i, &(a, _, t, k_fe, _)) in rows.iter().enumerate() {
@@ -1425,4 +1426,136 @@ fn coupled_double_contact_against_fe_decomposition() {
     let (comp_p, _) = solve(&c_p);
     let (comp_c, _) = solve(&c_c);
     assert!((fe_c / comp_p - 1.0).abs() < (fe_c / comp_c - 1.0).abs());
+}
+
+/// Mean and largest absolute value of `errors`.
+fn mean_max(errors: &[f64]) -> (f64, f64) {
+    let mean = errors.iter().map(|e| e.abs()).sum::<f64>() / errors.len() as f64;
+    (mean, errors.iter().fold(0.0f64, |m, e| m.max(e.abs())))
+}
+
+fn with_section(section: ToothSection) -> CoupledParams {
+    CoupledParams {
+        tooth_section: section,
+        ..CoupledParams::default()
+    }
+}
+
+/// The ISO 6336-1 virtual tooth counts `z_n = z / (cos^2(beta_b) cos(beta))`
+/// (`sin(beta_b) = sin(beta) cos(alpha_n)`, computed here from the design
+/// data alone), rounded; the virtual pair is a spur pair of the normal
+/// module and pressure angle with the same addendum and dedendum.
+#[test]
+fn virtual_spur_pair_has_the_iso_tooth_counts() {
+    let spec = GearPairSpec::seed_paper();
+    let pair = GearPair::new(spec).unwrap();
+    let v = virtual_spur_pair(&pair).unwrap();
+    let sb = spec.helix_angle.sin() * spec.normal_pressure_angle.cos();
+    let scale = 1.0 / ((1.0 - sb * sb) * spec.helix_angle.cos());
+    for (real, virt) in [(&pair.pinion, &v.pinion), (&pair.gear, &v.gear)] {
+        let zn = real.teeth as f64 * scale;
+        assert_eq!(virt.teeth, zn.round() as u32, "{zn}");
+        assert!((zn - virt.teeth as f64).abs() <= 0.5);
+        // Same heights of tip and root over the reference circle.
+        let (ta, tv) = (
+            real.tip_radius - real.pitch_radius,
+            virt.tip_radius - virt.pitch_radius,
+        );
+        let (fa, fv) = (
+            real.pitch_radius - real.root_radius,
+            virt.pitch_radius - virt.root_radius,
+        );
+        assert!(
+            (ta - tv).abs() < 1e-12 && (fa - fv).abs() < 1e-12,
+            "{ta} {tv} {fa} {fv}"
+        );
+    }
+    assert_eq!(v.spec.helix_angle, 0.0);
+    // 34.08 and 81.1 for the seed pair.
+    assert_eq!((v.pinion.teeth, v.gear.teeth), (34, 81));
+}
+
+/// For a spur pair the normal section is the transverse one: both settings
+/// give the same stiffness to rounding.
+#[test]
+fn normal_section_is_the_transverse_one_for_a_spur_pair() {
+    let mut spec = GearPairSpec::seed_paper();
+    spec.helix_angle = 0.0;
+    let pair = GearPair::new(spec).unwrap();
+    let params = StiffnessParams::default();
+    let t = CoupledModel::new(&pair, &params, &with_section(ToothSection::Transverse)).unwrap();
+    let n = CoupledModel::new(&pair, &params, &with_section(ToothSection::Normal)).unwrap();
+    let load = 1471.0 / pair.pinion.base_radius;
+    for i in 0..8 {
+        let theta = (std::f64::consts::TAU / 29.0) * i as f64 / 8.0;
+        let (kt, kn) = (
+            t.two_step_stiffness(theta, load, false).unwrap(),
+            n.two_step_stiffness(theta, load, false).unwrap(),
+        );
+        assert!((kn / kt - 1.0).abs() < 1e-12, "{theta}: {kn} {kt}");
+    }
+}
+
+/// The helical model against the 3-D FE at two helix angles: the seed pair
+/// (beta = 20 deg, six positions of `docs/validation/fe3d`) and the seed
+/// pair with beta = 30 deg (`docs/validation/fe3d/beta30`), the normal
+/// section (the default) and the transverse section.
+#[test]
+fn normal_section_against_3d_fe_at_two_helix_angles() {
+    let params = StiffnessParams {
+        axial_correction: false,
+        ..StiffnessParams::default()
+    };
+    assert_eq!(CoupledParams::default().tooth_section, ToothSection::Normal);
+    let mut results = Vec::new();
+    for (beta, file) in [(20.0f64, "fe3d/fe.csv"), (30.0, "fe3d/beta30/fe.csv")] {
+        let mut spec = GearPairSpec::seed_paper();
+        spec.helix_angle = beta.to_radians();
+        let pair = GearPair::new(spec).unwrap();
+        let rb1 = pair.pinion.base_radius;
+        let normal = CoupledModel::new(&pair, &params, &CoupledParams::default()).unwrap();
+        let trans =
+            CoupledModel::new(&pair, &params, &with_section(ToothSection::Transverse)).unwrap();
+        let fine = CoupledModel::new(
+            &pair,
+            &StiffnessParams {
+                slices: 16,
+                ..params
+            },
+            &CoupledParams::default(),
+        )
+        .unwrap();
+        let (mut en, mut et) = (Vec::new(), Vec::new());
+        for &(a, np, t, k_fe, _) in &fe_rows(file) {
+            let theta = a.to_radians();
+            let kn = normal.two_step_stiffness(theta, t / rb1, false).unwrap();
+            let kt = trans.two_step_stiffness(theta, t / rb1, false).unwrap();
+            let k16 = fine.two_step_stiffness(theta, t / rb1, false).unwrap();
+            let (e, e_t) = (100.0 * (kn - k_fe) / k_fe, 100.0 * (kt - k_fe) / k_fe);
+            println!(
+                "beta {beta}: {a:7.3} deg, {np} pairs: fe {k_fe:.4e} normal {kn:.4e} {e:+6.2}% transverse {kt:.4e} {e_t:+6.2}%"
+            );
+            // Converged in the slices: 8 -> 16 moves k by less than 0.2 %.
+            assert!((k16 / kn - 1.0).abs() < 2e-3, "{a}: {kn} {k16}");
+            // The normal section is nearer the solid at every position.
+            assert!(
+                e.abs() < e_t.abs(),
+                "{beta} {a}: normal {e} transverse {e_t}"
+            );
+            en.push(e);
+            et.push(e_t);
+        }
+        let ((mn, xn), (mt, xt)) = (mean_max(&en), mean_max(&et));
+        println!(
+            "beta {beta}: normal mean {mn:.2}% max {xn:.2}%, transverse mean {mt:.2}% max {xt:.2}%"
+        );
+        results.push((mn, xn, mt));
+    }
+    // Measured: beta 20 deg, normal 5.54 % mean / 6.30 % max, transverse
+    // 14.3 %; beta 30 deg (one position), normal +30.7 %, transverse +55.8 %.
+    // Both stiffer than the solid: the face-width effect grows faster with
+    // beta than the normal section accounts for (README of docs/validation/coupled).
+    let (b20, b30) = (results[0], results[1]);
+    assert!(b20.0 > 4.5 && b20.0 < 6.5 && b20.1 < 7.0, "{b20:?}");
+    assert!(b30.0 > 28.0 && b30.0 < 33.0, "{b30:?}");
 }

@@ -5,6 +5,7 @@ use std::f64::consts::TAU;
 
 use serde::{Deserialize, Serialize};
 
+use super::beam::{LoadPoint, ToothCompliance};
 use super::body::{body_compliance, root_load, GearBody, Influence};
 use super::contact::LineContact;
 use super::curve::MeshStiffness;
@@ -56,16 +57,83 @@ pub struct CoupledParams {
     pub tolerance: f64,
     /// Most Newton iterations per mesh position.
     pub max_iterations: usize,
+    /// The section in which the tooth beams and the local contact of a
+    /// helical slice are taken ([`ToothSection`]); no effect on a spur pair
+    /// or on [`CoupledModel::solve_section`].
+    #[serde(default)]
+    pub tooth_section: ToothSection,
+}
+
+/// The section in which the coupled model takes the tooth beams (bending,
+/// shear, axial compression) and the local contact of a helical slice.
+///
+/// - `Transverse`: each slice is the transverse section, a spur tooth of
+///   the transverse profile in plane strain, loaded along the transverse
+///   line of action (the slicing method of the helical potential-energy
+///   literature, and of the seed paper).
+/// - `Normal`: the tooth of a slice is the virtual spur tooth of the normal
+///   section (ISO 6336-1:2019 clause 9 and ISO 6336-3, which take the
+///   flexibility and the root stress of a helical tooth from the virtual
+///   spur gear of `z_n = z / (cos^2(beta_b) cos(beta))` teeth, the normal
+///   module and the normal pressure angle), in plane strain along the helix,
+///   under the normal flank force. Derivation of the conversion: a slice of
+///   axial width `dz` carries the transverse force `q_t dz`, the normal force
+///   `q_t dz / cos(beta_b)`, on `dz / cos(beta)` of helix, so the normal
+///   load per unit length of helix is `p = q_t cos(beta) / cos(beta_b)`; the
+///   virtual tooth deflects `w = lambda_n p` along the flank normal, and the
+///   rigid approach `delta` along the transverse line of action moves the
+///   flank by `delta cos(beta_b)` along its normal, so the slice adds
+///   `delta = lambda_n q_t cos(beta) / cos^2(beta_b)` per unit transverse load
+///   and width. Why it differs from `Transverse`: the transverse slice keeps
+///   the tooth in plane strain across the face (no axial displacement) and
+///   drops the work of the axial force `F_t tan(beta_b)`; the frictionless
+///   flank force is normal to the flank, so the tooth bends as a plate of
+///   its normal thickness `s_n = s_t cos(beta)`: for a straight ridge of
+///   uniform height both models give the bending deflection in the ratio
+///   `1 / cos^4(beta)` and the shear in `1 / cos^2(beta)` (the pressure
+///   angles cancel through `cos(alpha_n) cos(beta) = cos(alpha_t) cos(beta_b)`).
+///   The same holds for the foundation of the tooth (the root rotation
+///   and shear of Sainsot's or the annulus' self term go with the root
+///   thickness, `s_f,n = s_f,t cos(beta)`), so the self term of the body
+///   under the loaded tooth is the virtual gear's body's (an annulus from its
+///   root to its bore, [`GearBody`]), converted alike. The contact is that of
+///   the normal section too: the normal radius of curvature
+///   `rho / cos(beta_b)` and the virtual tooth's depth to its centre line,
+///   under the normal load per unit length of the contact line, which is
+///   `q_t`. The cross terms of the bodies (one tooth's load deflecting the
+///   body under another) stay those of the real, transverse bodies: the
+///   teeth lie around the transverse circle.
+///
+/// Assumptions of `Normal`: the virtual body's self term includes its
+/// global part (the annulus twisting between root and bore), which belongs
+/// to the real body, so that part is taken at the virtual gear's
+/// proportions; the virtual tooth count is rounded to a whole number
+/// (34.08 -> 34 and 81.1 -> 81 for the seed pair); a contact point
+/// maps to the point of the virtual involute at the same height above the
+/// reference circle (the two sections share their radial direction, and
+/// addendum and dedendum are the same multiples of `m_n`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ToothSection {
+    /// The transverse section ([`CoupledModel`]'s slices as spur sections).
+    Transverse,
+    /// The normal section (the virtual spur gear of ISO 6336): the default,
+    /// nearer the 3-D FE solid at both helix angles checked
+    /// (`docs/validation/coupled`).
+    #[default]
+    Normal,
 }
 
 impl Default for CoupledParams {
     /// 4096 harmonics (doubling them changes the body compliances of the
-    /// seed pair by less than 2e-4, `tests`), tolerance 1e-10, 50 iterations.
+    /// seed pair by less than 2e-4, `tests`), tolerance 1e-10, 50 iterations,
+    /// the normal section for helical teeth.
     fn default() -> Self {
         CoupledParams {
             body_harmonics: 4096,
             tolerance: 1e-10,
             max_iterations: 50,
+            tooth_section: ToothSection::Normal,
         }
     }
 }
@@ -92,6 +160,15 @@ struct NodeTable {
     depth: Vec<f64>,
     /// Radius of curvature of the involute (roll distance) \[m\].
     rho: Vec<f64>,
+    /// [`ToothSection::Normal`]: the virtual normal-section tooth's own
+    /// compliance (plane-strain beams below its crossing and the self term
+    /// of its body) converted to the transverse slice (`cos(beta) /
+    /// cos^2(beta_b)` times it), less the transverse tooth's [m^2/N]; zero
+    /// for a spur pair or [`ToothSection::Transverse`].
+    normal_change: Vec<f64>,
+    /// [`ToothSection::Normal`]: the contact point's distance to the virtual
+    /// tooth's centre line along its load line \[m\] (`depth` for a spur pair).
+    normal_depth: Vec<f64>,
 }
 
 /// Values of a [`NodeTable`] at a table coordinate.
@@ -103,10 +180,17 @@ struct NodeValues {
     w: [f64; 3],
     depth: f64,
     rho: f64,
+    normal_change: f64,
+    normal_depth: f64,
 }
 
 impl NodeTable {
-    fn new(pair: &GearPair, model: &MeshModel, which: Which) -> Result<NodeTable> {
+    fn new(
+        pair: &GearPair,
+        model: &MeshModel,
+        which: Which,
+        normal: Option<(&GearPair, &GearBody, &GearBody)>,
+    ) -> Result<NodeTable> {
         let table = match which {
             Which::Pinion => model.pinion_table(),
             Which::Gear => model.gear_table(),
@@ -123,23 +207,76 @@ impl NodeTable {
             uf: Vec::with_capacity(n),
             depth: Vec::with_capacity(n),
             rho: Vec::with_capacity(n),
+            normal_change: Vec::with_capacity(n),
+            normal_depth: Vec::with_capacity(n),
         };
         let rule = GaussLegendre::new(SEGMENT_QUADRATURE_POINTS)?;
+        let material = &pair.spec.material;
+        let virtual_tooth = normal.map(|(v, vbody, body)| {
+            let vg = v.gear_geometry(which);
+            (
+                ToothProfile::new(v, which),
+                vg.pitch_radius - geo.pitch_radius,
+                pair.spec.helix_angle.cos() / pair.base_helix_angle.cos().powi(2),
+                vg.form_radius,
+                (vbody.influence(0), body.influence(0), vg.root_radius),
+            )
+        });
         for (i, c) in table.components().iter().enumerate() {
             let rho = table.rho_start() + table.step() * i as f64;
             let r = (rb * rb + rho * rho).sqrt();
             let load = involute_load_point(&profile, r);
             let y_cross = load.height - load.offset * load.angle.tan();
-            let above = beam_segment(&profile, &load, y_cross, &pair.spec.material, &rule)?;
-            let nu = pair.spec.material.poisson_ratio;
+            let above = beam_segment(&profile, &load, y_cross, material, &rule)?;
             t.sainsot.push(c.foundation);
             t.bending_axial.push(c.bending + c.axial);
-            t.beam_above
-                .push((above.bending + above.axial) * (1.0 - nu * nu) + above.shear);
+            t.beam_above.push(plane_strain(&above, material));
             t.alpha.push(load.angle);
             t.uf.push(y_cross - geo.root_radius);
             t.depth.push(load.offset / load.angle.cos());
             t.rho.push(rho);
+            match &virtual_tooth {
+                None => {
+                    t.normal_change.push(0.0);
+                    t.normal_depth.push(load.offset / load.angle.cos());
+                }
+                Some((vprofile, shift, factor, form, (vg0, g0, vroot))) => {
+                    let rv = r + shift;
+                    if rv < *form {
+                        return Err(Error::Geometry(format!(
+                            "{which}: the contact at radius {r} m maps below the form circle \
+                             ({form} m) of the virtual normal-section tooth"
+                        )));
+                    }
+                    let below = |prof: &ToothProfile, l: &LoadPoint| -> Result<(f64, f64)> {
+                        let y = l.height - l.offset * l.angle.tan();
+                        let full = beam_segment(prof, l, f64::NEG_INFINITY, material, &rule)?;
+                        let above = beam_segment(prof, l, y, material, &rule)?;
+                        Ok((
+                            plane_strain(&full, material) - plane_strain(&above, material),
+                            l.offset / l.angle.cos(),
+                        ))
+                    };
+                    let (bt, _) = below(&profile, &load)?;
+                    let vload = involute_load_point(vprofile, rv);
+                    let (bn, dn) = below(vprofile, &vload)?;
+                    // The self term of the body under this tooth, virtual
+                    // (normal section) less real (transverse).
+                    let wt = root_load(load.angle, y_cross - geo.root_radius);
+                    let yv = vload.height - vload.offset * vload.angle.tan();
+                    let wv = root_load(vload.angle, yv - vroot);
+                    let (st, sv) = match (g0, vg0) {
+                        (Some(g0), Some(vg0)) => (
+                            body_compliance(&wt, g0, &wt),
+                            body_compliance(&wv, vg0, &wv),
+                        ),
+                        _ => (0.0, 0.0),
+                    };
+                    let (bt, bn) = (bt + st, bn + sv);
+                    t.normal_change.push(factor * bn - bt);
+                    t.normal_depth.push(dn);
+                }
+            }
         }
         Ok(t)
     }
@@ -158,8 +295,47 @@ impl NodeTable {
             w: root_load(l(&self.alpha), l(&self.uf)),
             depth: l(&self.depth),
             rho: l(&self.rho),
+            normal_change: l(&self.normal_change),
+            normal_depth: l(&self.normal_depth),
         }
     }
+}
+
+/// The plane-strain beam compliance of `c` (bending and axial compression
+/// with `E / (1 - nu^2)`, shear with `G`; its foundation ignored) [m^2/N].
+fn plane_strain(c: &ToothCompliance, material: &Material) -> f64 {
+    let nu = material.poisson_ratio;
+    (c.bending + c.axial) * (1.0 - nu * nu) + c.shear
+}
+
+/// The virtual spur pair of the normal section of `pair` (ISO 6336-1:2019
+/// clause 9: `z_n = z / (cos^2(beta_b) cos(beta))`, rounded to whole teeth;
+/// the normal module, pressure angle, rack, profile shifts and face widths;
+/// the bores scaled with the reference radii): the teeth of
+/// [`ToothSection::Normal`].
+///
+/// # Errors
+/// As [`GearPair::new`] (a virtual pair that is not a valid spur pair).
+pub fn virtual_spur_pair(pair: &GearPair) -> Result<GearPair> {
+    let mut spec = pair.spec;
+    let module = spec.normal_module;
+    let scale = 1.0 / (pair.base_helix_angle.cos().powi(2) * spec.helix_angle.cos());
+    for (g, geo) in [
+        (&mut spec.pinion, &pair.pinion),
+        (&mut spec.gear, &pair.gear),
+    ] {
+        let zn = (geo.teeth as f64 * scale).round() as u32;
+        let r_ref = spec_reference_radius(module, zn);
+        g.bore_radius *= r_ref / geo.pitch_radius;
+        g.teeth = zn;
+    }
+    spec.helix_angle = 0.0;
+    GearPair::new(spec)
+}
+
+/// Reference radius `m z / 2` of a spur gear \[m\].
+fn spec_reference_radius(module: f64, teeth: u32) -> f64 {
+    0.5 * module * teeth as f64
 }
 
 /// One tooth pair's load at one mesh position.
@@ -345,9 +521,30 @@ impl CoupledModel {
             )
         };
         let bodies = [body(Which::Pinion)?, body(Which::Gear)?];
+        let normal = match params.tooth_section {
+            ToothSection::Normal if pair.spec.helix_angle != 0.0 => {
+                let v = virtual_spur_pair(pair)?;
+                let vbody = |which: Which| {
+                    let g = v.gear_geometry(which);
+                    GearBody::new(
+                        g.root_radius,
+                        g.bore_radius,
+                        g.root_half_angle,
+                        g.teeth,
+                        &pair.spec.material,
+                        1,
+                        params.body_harmonics,
+                    )
+                };
+                let vb = [vbody(Which::Pinion)?, vbody(Which::Gear)?];
+                Some((v, vb))
+            }
+            _ => None,
+        };
+        let with = |k: usize| normal.as_ref().map(|(v, vb)| (v, &vb[k], &bodies[k]));
         let nodes = [
-            NodeTable::new(pair, &mesh, Which::Pinion)?,
-            NodeTable::new(pair, &mesh, Which::Gear)?,
+            NodeTable::new(pair, &mesh, Which::Pinion, with(0))?,
+            NodeTable::new(pair, &mesh, Which::Gear, with(1))?,
         ];
         Ok(CoupledModel {
             nodes,
@@ -414,17 +611,31 @@ impl CoupledModel {
             }
             let p = self.nodes[0].at(u);
             let g = self.nodes[1].at(n - u);
+            let radius = p.rho * g.rho / (p.rho + g.rho);
+            let (beam, contact) = match self.params.tooth_section {
+                ToothSection::Transverse => (
+                    self.beam_part(total, &p, &g, hertz),
+                    LineContact {
+                        radius,
+                        depths: [p.depth, g.depth],
+                    },
+                ),
+                ToothSection::Normal => (
+                    self.beam_part(total, &p, &g, hertz) + p.normal_change + g.normal_change,
+                    LineContact {
+                        radius: radius / self.cos_beta_b,
+                        depths: [p.normal_depth, g.normal_depth],
+                    },
+                ),
+            };
             out.push(Unknown {
                 mesh_index: m,
                 slice: k,
                 width: frac * dz,
-                beam: self.beam_part(total, &p, &g, hertz),
+                beam,
                 w1: p.w,
                 w2: g.w,
-                contact: LineContact {
-                    radius: p.rho * g.rho / (p.rho + g.rho),
-                    depths: [p.depth, g.depth],
-                },
+                contact,
             });
         });
     }

@@ -63,7 +63,8 @@ pub use self::body::{
 };
 pub use self::contact::{depth_approach, LineContact};
 pub use self::coupled::{
-    CoupledModel, CoupledParams, CoupledResult, LoadedMesh, PairLoad, StiffnessModel,
+    virtual_spur_pair, CoupledModel, CoupledParams, CoupledResult, LoadedMesh, PairLoad,
+    StiffnessModel, ToothSection,
 };
 pub use self::curve::{FourierSeries, MeshStiffness, StiffnessFit, StiffnessFitKind};
 pub use self::fit::{fit_errors, FitComparison, FitError};
