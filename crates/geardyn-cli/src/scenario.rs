@@ -16,7 +16,8 @@ use geardyn::dynamics::{
 use geardyn::geometry::{GearPair, GearPairSpec, GearSpec, Hand, Material, RackSpec, Which};
 use geardyn::ode::AdaptiveParams;
 use geardyn::stiffness::{
-    MeshStiffness, SliceRule, StiffnessFitKind, StiffnessModel, StiffnessParams,
+    CoupledParams, MeshStiffness, SliceRule, StiffnessFitKind, StiffnessModel, StiffnessParams,
+    ToothSection,
 };
 use serde::{Deserialize, Serialize};
 
@@ -161,6 +162,10 @@ pub struct StiffnessToml {
     pub model: StiffnessModel,
     #[serde(default = "yes")]
     pub axial_correction: bool,
+    /// `coupled` only: the section of a helical slice's teeth, `normal`
+    /// (the virtual spur gear of ISO 6336, the default) or `transverse`.
+    #[serde(default)]
+    pub tooth_section: ToothSection,
     #[serde(default = "default_fit")]
     pub fit: FitToml,
     #[serde(default = "default_harmonics")]
@@ -192,6 +197,7 @@ impl Default for StiffnessToml {
         StiffnessToml {
             model: StiffnessModel::Paper,
             axial_correction: true,
+            tooth_section: ToothSection::Normal,
             fit: FitToml::Linear,
             fourier_mesh_harmonics: 10,
             slices: None,
@@ -216,6 +222,17 @@ impl StiffnessToml {
                 .unwrap_or(d.samples_per_revolution),
             slice_rule: self.slice_rule.unwrap_or(d.slice_rule),
             axial_correction: self.axial_correction,
+        }
+    }
+}
+
+impl StiffnessToml {
+    /// The coupled model's settings: the library's defaults with the
+    /// scenario's `tooth_section`.
+    pub fn coupled_params(&self) -> CoupledParams {
+        CoupledParams {
+            tooth_section: self.tooth_section,
+            ..CoupledParams::default()
         }
     }
 }
@@ -651,6 +668,28 @@ mod tests {
         assert!(e.contains("teeth") || e.contains("integer"), "{e}");
         let text = BUILTIN_TOML.replace("teeth = 29", "teeth = \"29\"");
         assert!(Scenario::parse(&text, "t").is_err());
+    }
+
+    #[test]
+    fn tooth_section_is_read_and_checked() {
+        let s = Scenario::builtin();
+        assert_eq!(s.stiffness.coupled_params(), CoupledParams::default());
+        let text = BUILTIN_TOML.replace(
+            "tooth_section = \"normal\"",
+            "tooth_section = \"transverse\"",
+        );
+        let t = Scenario::parse(&text, "t").unwrap();
+        assert_eq!(
+            t.stiffness.coupled_params().tooth_section,
+            ToothSection::Transverse
+        );
+        let text =
+            BUILTIN_TOML.replace("tooth_section = \"normal\"", "tooth_section = \"oblique\"");
+        let e = Scenario::parse(&text, "t").unwrap_err().to_string();
+        assert!(
+            e.contains("oblique") && e.contains("normal") && e.contains("line"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -1552,7 +1552,8 @@ fn normal_section_against_3d_fe_at_two_helix_angles() {
         results.push((mn, xn, mt));
     }
     // Measured: beta 20 deg, normal 5.54 % mean / 6.30 % max, transverse
-    // 14.3 %; beta 30 deg (one position), normal +30.7 %, transverse +55.8 %.
+    // 14.3 %; beta 30 deg (two positions), normal +31.8 / +30.7 %, transverse
+    // +57.0 / +55.8 %.
     // Both stiffer than the solid: the face-width effect grows faster with
     // beta than the normal section accounts for (README of docs/validation/coupled).
     let (b20, b30) = (results[0], results[1]);

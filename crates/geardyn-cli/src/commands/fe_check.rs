@@ -221,16 +221,24 @@ struct Summary {
 pub fn run(scenario: &Scenario, args: &FeCheckArgs) -> Result<()> {
     let pair = scenario.gear_pair()?;
     let torque = args.torque_nm.unwrap_or(scenario.torques(&pair).0);
-    run_pair(&pair, &scenario.stiffness.params(), torque, args)
+    run_pair(
+        &pair,
+        &scenario.stiffness.params(),
+        &scenario.stiffness.coupled_params(),
+        torque,
+        args,
+    )
 }
 
 /// Runs `fe-check` for `pair` with the pinion torque `torque` [N m]; the
 /// reference is geardyn's potential-energy stiffness with `stiffness`
 /// settings (one spur slice of the transverse section per tooth pair, no
-/// axial correction: the 2D model has no helix).
+/// axial correction: the 2D model has no helix), and the coupled model with
+/// `coupled` settings.
 pub fn run_pair(
     pair: &GearPair,
     stiffness: &StiffnessParams,
+    coupled: &CoupledParams,
     torque: f64,
     args: &FeCheckArgs,
 ) -> Result<()> {
@@ -240,7 +248,7 @@ pub fn run_pair(
     match args.dim {
         2 => {}
         3 if args.probe => return Err(UsageError("--probe is for --dim 2 only".into()).into()),
-        3 => return run_pair_3d(pair, stiffness, torque, args),
+        3 => return run_pair_3d(pair, stiffness, coupled, torque, args),
         d => {
             return Err(UsageError(format!(
                 "--dim {d}: must be 2 (plane strain) or 3 (helical, solid)"
@@ -249,7 +257,7 @@ pub fn run_pair(
         }
     }
     let pe = MeshModel::new(pair, stiffness)?;
-    let coupled = CoupledModel::from_model(pair, pe.clone(), &CoupledParams::default())?;
+    let coupled = CoupledModel::from_model(pair, pe.clone(), coupled)?;
     let gmsh_version = tool_version("gmsh", &["--version"], "gmsh")?;
     let ccx_version = tool_version("ccx", &["-v"], "calculix-ccx")?;
     fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
@@ -706,6 +714,7 @@ struct Summary3d {
 fn run_pair_3d(
     pair: &GearPair,
     stiffness: &StiffnessParams,
+    coupled: &CoupledParams,
     torque: f64,
     args: &FeCheckArgs,
 ) -> Result<()> {
@@ -717,6 +726,9 @@ fn run_pair_3d(
             ..*stiffness
         },
     )?;
+    // The coupled model of the same slices along the transverse line of
+    // action (no axial correction).
+    let coupled = CoupledModel::from_model(pair, pe_t.clone(), coupled)?;
     let gmsh_version = tool_version("gmsh", &["--version"], "gmsh")?;
     let ccx_version = tool_version("ccx", &["-v"], "calculix-ccx")?;
     fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
@@ -775,6 +787,7 @@ fn run_pair_3d(
             &rows,
             &pe,
             &pe_t,
+            &coupled,
             params,
             None,
             &gmsh_version,
@@ -844,6 +857,7 @@ fn run_pair_3d(
             &rows,
             &pe,
             &pe_t,
+            &coupled,
             params,
             Some(start),
             &gmsh_version,
@@ -864,6 +878,7 @@ fn write_outputs_3d(
     rows: &[Row3d],
     pe: &MeshModel,
     pe_t: &MeshModel,
+    coupled: &CoupledModel,
     params: Fe3dParams,
     start: Option<Instant>,
     gmsh_version: &str,
@@ -871,10 +886,8 @@ fn write_outputs_3d(
     positions: usize,
     period: f64,
 ) -> Result<()> {
-    // The coupled model of the same slices along the transverse line of
-    // action (no axial correction), at each position's FE load with the
-    // FE's two-step definition of k.
-    let coupled = CoupledModel::from_model(pair, pe_t.clone(), &CoupledParams::default())?;
+    // The coupled model (`coupled`, on `pe_t`) at each position's FE load
+    // with the FE's two-step definition of k.
     let k_coupled = rows
         .iter()
         .map(|r| {

@@ -8,7 +8,7 @@ use std::path::Path;
 
 use anyhow::Result;
 use geardyn::faults::{Fault, FaultedMesh};
-use geardyn::stiffness::{CoupledModel, CoupledParams, CoupledResult, MeshModel};
+use geardyn::stiffness::{CoupledModel, CoupledResult, MeshModel};
 use serde_json::json;
 
 use crate::output::{num, write_atomic, Csv};
@@ -16,14 +16,14 @@ use crate::plot::{Figure, Series};
 use crate::scenario::Scenario;
 
 /// Description written into every output of the coupled model.
-pub const MODEL: &str = "coupled (tooth pairs coupled through the gear bodies: annulus self and cross foundation terms; finite-depth Weber-Banaschek line contact; Newton load sharing under the scenario's torque)";
+pub const MODEL: &str = "coupled (tooth pairs coupled through the gear bodies: annulus self and cross foundation terms; finite-depth Weber-Banaschek line contact; Newton load sharing under the scenario's torque; helical slices in stiffness.tooth_section, by default the normal section of the ISO 6336 virtual spur gear)";
 
 /// The coupled result of the scenario's pair with `faults` under the
 /// scenario's pinion torque.
 pub fn compute(scenario: &Scenario, faults: &[Fault]) -> Result<CoupledResult> {
     let pair = scenario.gear_pair()?;
     let mesh = MeshModel::new(&pair, &scenario.stiffness.params())?;
-    let coupled = CoupledModel::from_model(&pair, mesh, &CoupledParams::default())?;
+    let coupled = CoupledModel::from_model(&pair, mesh, &scenario.stiffness.coupled_params())?;
     let (t1, _) = scenario.torques(&pair);
     Ok(if faults.is_empty() {
         coupled.compute(t1)?
@@ -83,7 +83,7 @@ pub fn run(scenario: &Scenario, faults: &[Fault], out: &Path) -> Result<()> {
         "max_newton_iterations": r.max_iterations,
         "samples_per_revolution": r.secant.len(),
         "params": params,
-        "coupled_params": CoupledParams::default(),
+        "coupled_params": scenario.stiffness.coupled_params(),
         "run_time_s": elapsed,
     });
     write_atomic(
