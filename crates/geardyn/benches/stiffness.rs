@@ -6,7 +6,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use geardyn::geometry::GearPair;
-use geardyn::stiffness::{CoupledModel, CoupledParams, MeshModel, StiffnessParams};
+use geardyn::stiffness::{CoupledModel, CoupledParams, MeshModel, StiffnessParams, ToothSection};
 
 fn full_revolution(c: &mut Criterion) {
     let pair = GearPair::seed_paper();
@@ -31,13 +31,22 @@ fn full_revolution(c: &mut Criterion) {
 }
 
 /// The coupled model, loaded (the scenario's 1471 N m on the pinion), at
-/// 3600 angles: the seed pair with the default 8 slices, and the spur
+/// 3600 angles: the seed pair with the default 8 slices (teeth in the normal
+/// section, the default, and in the transverse section), and the spur
 /// transverse section (one slice); target under 200 ms on one core.
 fn coupled_revolution(c: &mut Criterion) {
     let pair = GearPair::seed_paper();
     let mut g = c.benchmark_group("coupled_stiffness_seed_3600");
     g.sample_size(10);
-    for (name, slices) in [("helical_8_slices", 8), ("section_1_slice", 1)] {
+    let transverse = CoupledParams {
+        tooth_section: ToothSection::Transverse,
+        ..CoupledParams::default()
+    };
+    for (name, slices, coupled) in [
+        ("helical_8_slices", 8, CoupledParams::default()),
+        ("helical_8_slices_transverse_teeth", 8, transverse),
+        ("section_1_slice", 1, CoupledParams::default()),
+    ] {
         let params = StiffnessParams {
             slices,
             ..StiffnessParams::default()
@@ -45,13 +54,12 @@ fn coupled_revolution(c: &mut Criterion) {
         g.throughput(Throughput::Elements(params.samples_per_revolution as u64));
         g.bench_function(format!("{name}_build_and_solve"), |b| {
             b.iter(|| {
-                CoupledModel::new(&pair, &params, &CoupledParams::default())
+                CoupledModel::new(&pair, &params, &coupled)
                     .and_then(|m| m.compute(1471.0))
                     .expect("seed pair")
             })
         });
-        let model =
-            CoupledModel::new(&pair, &params, &CoupledParams::default()).expect("seed pair");
+        let model = CoupledModel::new(&pair, &params, &coupled).expect("seed pair");
         g.bench_function(format!("{name}_solve_only"), |b| {
             b.iter(|| model.compute(1471.0).expect("seed pair"))
         });

@@ -532,7 +532,7 @@ impl CoupledModel {
                         g.root_half_angle,
                         g.teeth,
                         &pair.spec.material,
-                        1,
+                        0,
                         params.body_harmonics,
                     )
                 };
