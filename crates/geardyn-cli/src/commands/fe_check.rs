@@ -61,12 +61,12 @@ pub struct FeCheckArgs {
     /// mesh (its discretisation error).
     #[arg(long)]
     pub contact_size_mm: Option<f64>,
-    /// 3D only: the first position solved (0-based; with --positions N the
-    /// angles stay those of N even positions over the period), to split a
-    /// study over several runs.
+    /// The first position solved (0-based; with --positions N the angles
+    /// stay those of N even positions over the period), to split a study
+    /// over several runs or to solve a few positions of a fine spacing.
     #[arg(long, default_value_t = 0)]
     pub first: usize,
-    /// 3D only: the last position solved (default N - 1).
+    /// The last position solved (default N - 1).
     #[arg(long)]
     pub last: Option<usize>,
     /// 3D only: solve nothing; collect the positions (`posNN.json`) of
@@ -356,7 +356,18 @@ pub fn run_pair(
     let rho_sap1 = (pair.pinion.sap_radius.powi(2) - pair.pinion.base_radius.powi(2))
         .max(0.0)
         .sqrt();
-    for i in 0..args.positions {
+    let last = args
+        .last
+        .unwrap_or(args.positions - 1)
+        .min(args.positions - 1);
+    if args.first > last {
+        return Err(UsageError(format!(
+            "--first {} is past the last position {last}",
+            args.first
+        ))
+        .into());
+    }
+    for i in args.first..=last {
         let theta = period * i as f64 / args.positions as f64;
         let t0 = Instant::now();
         let stem = format!("pos{i:02}");

@@ -29,7 +29,7 @@ pub fn depth_approach(h: f64, b: f64, material: &Material) -> f64 {
 }
 
 /// `d/db` of [`depth_approach`] at fixed `h` [m/N].
-fn depth_approach_db(h: f64, b: f64, material: &Material) -> f64 {
+pub(crate) fn depth_approach_db(h: f64, b: f64, material: &Material) -> f64 {
     let nu = material.poisson_ratio;
     let r = (h * h + b * b).sqrt();
     2.0 * (1.0 - nu * nu) / (PI * material.youngs_modulus)

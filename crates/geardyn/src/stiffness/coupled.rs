@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use super::body::{body_compliance, root_load, GearBody, Influence};
 use super::contact::LineContact;
+use super::corner::{CornerModel, CornerTerm};
 use super::curve::MeshStiffness;
 use super::mesh::{MeshModel, SliceContact};
 use super::params::StiffnessParams;
@@ -56,16 +57,30 @@ pub struct CoupledParams {
     pub tolerance: f64,
     /// Most Newton iterations per mesh position.
     pub max_iterations: usize,
+    /// Load-extended contact of the transverse section: the tip corners of
+    /// the pairs just outside the path of contact join the load sharing
+    /// where the deflection closes their gap ([`CornerModel`]). On by
+    /// default (without it the model is 16-24 % below the 2-D FE at the
+    /// ends of the seed pair's single-contact zone, with it within 2.3 %,
+    /// `docs/validation/coupled`); off, only the path carries load.
+    #[serde(default = "extended_contact_default")]
+    pub extended_contact: bool,
+}
+
+fn extended_contact_default() -> bool {
+    true
 }
 
 impl Default for CoupledParams {
     /// 4096 harmonics (doubling them changes the body compliances of the
-    /// seed pair by less than 2e-4, `tests`), tolerance 1e-10, 50 iterations.
+    /// seed pair by less than 2e-4, `tests`), tolerance 1e-10, 50
+    /// iterations, extended contact on.
     fn default() -> Self {
         CoupledParams {
             body_harmonics: 4096,
             tolerance: 1e-10,
             max_iterations: 50,
+            extended_contact: true,
         }
     }
 }
@@ -176,6 +191,10 @@ pub struct PairLoad {
     pub share: f64,
     /// Its loaded slices.
     pub slices: u32,
+    /// Load-extended contact: a tip corner outside the path of contact
+    /// ([`CornerModel`]); `load` is then the corner force's share of the
+    /// load along the line of action (`lambda F_c`).
+    pub extended: bool,
 }
 
 /// The solved load sharing at one mesh position.
@@ -299,6 +318,7 @@ pub struct CoupledModel {
     cos_beta_b: f64,
     teeth: (u32, u32),
     params: CoupledParams,
+    corners: CornerModel,
 }
 
 impl CoupledModel {
@@ -356,6 +376,7 @@ impl CoupledModel {
             cos_beta_b: pair.base_helix_angle.cos(),
             teeth: (pair.pinion.teeth, pair.gear.teeth),
             params: *params,
+            corners: CornerModel::new(pair),
             mesh,
         })
     }
@@ -373,6 +394,11 @@ impl CoupledModel {
     /// The settings.
     pub fn params(&self) -> &CoupledParams {
         &self.params
+    }
+
+    /// The tip-corner contacts outside the path of contact.
+    pub fn corners(&self) -> &CornerModel {
+        &self.corners
     }
 
     /// Body compliance per unit width [m^2/N] of `which` gear at tooth `i`
@@ -547,6 +573,7 @@ impl CoupledModel {
                 },
             });
         }
+        self.push_corners(rolls, &mut ws)?;
         match load {
             Some(f) => self.solve_load(f, 0.0, &mut ws),
             None => self.solve_approach(approach, 0.0, &mut ws),
@@ -639,20 +666,26 @@ impl CoupledModel {
                 .iter()
                 .map(|u| 1e10 * u.width * d_raw * u.width / width),
         );
+        start_corners(ws, None);
         let mut iterations = 0;
         let mut converged = false;
         for it in 0..self.params.max_iterations {
             iterations = it + 1;
             self.linearise(ws, d_raw);
             let mut worst: f64 = 0.0;
+            let total: f64 = ws.f.iter().sum();
             for i in 0..n {
                 let step = -ws.y[i];
                 let next = ws.f[i] + step;
                 ws.f[i] = if next > 0.0 { next } else { 0.5 * ws.f[i] };
                 worst = worst.max(step.abs());
             }
+            release_corners(ws, total);
             let total: f64 = ws.f.iter().sum();
             if worst <= self.params.tolerance * total {
+                if self.close_corners(ws, d_raw) {
+                    continue;
+                }
                 converged = true;
                 break;
             }
@@ -678,6 +711,7 @@ impl CoupledModel {
         ws.y.clear();
         ws.y.resize(n, 0.0);
         let (slices, dz) = (ws.slices, ws.slice_width);
+        let first_corner = n - ws.corners.len();
         for k in 0..slices {
             ws.group.clear();
             ws.group
@@ -703,6 +737,26 @@ impl CoupledModel {
                     let c = self.compliance(p, q, &infl, dz);
                     ws.a[r * m + cidx] = c;
                     res += c * ws.f[j];
+                }
+                if i >= first_corner {
+                    // A tip corner: its gap, and its contact while active;
+                    // inactive, its row is `f = 0` and its remaining gap kept.
+                    let t = &ws.corners[i - first_corner];
+                    res += t.gap;
+                    if t.active {
+                        let (d, dd) = t.row(ws.f[i], p.width, &self.material);
+                        res += ws.contact_factor * d;
+                        ws.a[r * m + r] += ws.contact_factor * dd;
+                        ws.rhs[r] = 1.0;
+                        ws.rhs[m + r] = res;
+                    } else {
+                        ws.separation[i - first_corner] = res;
+                        ws.a[r * m..(r + 1) * m].fill(0.0);
+                        ws.a[r * m + r] = 1.0;
+                        ws.rhs[r] = 0.0;
+                        ws.rhs[m + r] = 0.0;
+                    }
+                    continue;
                 }
                 let qload = ws.f[i] / p.width;
                 let (d, dd) = p.contact.approach(qload, &self.material);
@@ -732,6 +786,7 @@ impl CoupledModel {
         let width: f64 = ws.unknowns.iter().map(|u| u.width).sum();
         ws.f.clear();
         ws.f.extend(ws.unknowns.iter().map(|u| load * u.width / width));
+        start_corners(ws, Some(load));
         let mut delta = 0.0;
         let mut iterations = 0;
         let mut converged = false;
@@ -749,10 +804,14 @@ impl CoupledModel {
                 ws.f[i] = if next > 0.0 { next } else { 0.5 * ws.f[i] };
                 worst = worst.max(step.abs());
             }
+            release_corners(ws, load);
             delta += dd;
             if worst <= self.params.tolerance * load
                 && dd.abs() <= self.params.tolerance * delta.abs()
             {
+                if self.close_corners(ws, delta) {
+                    continue;
+                }
                 converged = true;
                 break;
             }
@@ -778,7 +837,12 @@ impl CoupledModel {
     ) -> LoadedMesh {
         let corr = ws.correction;
         let mut pairs: Vec<PairLoad> = Vec::new();
-        for (u, &f) in ws.unknowns.iter().zip(&ws.f) {
+        let first_corner = ws.unknowns.len() - ws.corners.len();
+        for (i, (u, &f)) in ws.unknowns.iter().zip(&ws.f).enumerate() {
+            let extended = i >= first_corner;
+            if extended && f <= 0.0 {
+                continue;
+            }
             let pt = u.mesh_index.rem_euclid(self.teeth.0 as i64) as u32;
             let gt = u.mesh_index.rem_euclid(self.teeth.1 as i64) as u32;
             match pairs
@@ -795,6 +859,7 @@ impl CoupledModel {
                     load: f,
                     share: 0.0,
                     slices: 1,
+                    extended,
                 }),
             }
         }
@@ -878,6 +943,111 @@ impl CoupledModel {
     }
 }
 
+/// Load-extended contact ([`super::corner`]) in the load sharing: the tip
+/// corners of the pairs just outside the path, each an unknown with its gap.
+impl CoupledModel {
+    /// Adds the tip-corner pairs next to `rolls` to `ws`: the pair entering
+    /// after the one at the smallest roll distance (mesh index one more,
+    /// `s - p_bt < 0`: the gear's corner) and the pair that left before the
+    /// one at the largest (one less, `s + p_bt > g_alpha`: the pinion's),
+    /// where their corner touches an involute ([`CornerModel::contact`]).
+    /// Their compliances are in the unknown `f = lambda F_c`: root loads
+    /// `w / lambda`, beams `/ lambda^2` (module docs of `corner`).
+    fn push_corners(&self, rolls: &[(i64, f64)], ws: &mut Workspace) -> Result<()> {
+        if !self.params.extended_contact {
+            return Ok(());
+        }
+        let (g, p) = (self.mesh.path_of_contact(), self.mesh.base_pitch());
+        let by_roll = |a: &&(i64, f64), b: &&(i64, f64)| a.1.total_cmp(&b.1);
+        let (Some(lo), Some(hi)) = (rolls.iter().min_by(by_roll), rolls.iter().max_by(by_roll))
+        else {
+            return Ok(());
+        };
+        let candidates = [(lo.0 + 1, lo.1 - p), (hi.0 - 1, hi.1 + p)];
+        for (m, s) in candidates {
+            if (0.0..=g).contains(&s) || rolls.iter().any(|r| r.0 == m) {
+                continue;
+            }
+            let Some(c) = self.corners.parts(s)? else {
+                continue;
+            };
+            let l = c.term.closure;
+            let scale = |w: [f64; 3]| w.map(|x| x / l);
+            ws.unknowns.push(Unknown {
+                mesh_index: m,
+                slice: 0,
+                width: self.mesh.face_width(),
+                beam: (c.teeth[0].beam + c.teeth[1].beam) / (l * l),
+                w1: scale(c.teeth[0].w),
+                w2: scale(c.teeth[1].w),
+                contact: LineContact {
+                    radius: c.term.radius,
+                    depths: c.term.depths,
+                },
+            });
+            ws.corners.push(c.term);
+            ws.separation.push(f64::INFINITY);
+        }
+        Ok(())
+    }
+
+    /// The active set's closing step, once Newton has converged on the
+    /// current set: every inactive corner whose remaining gap (at the loads
+    /// and the approach `delta` of the last linearisation) is negative
+    /// beyond the tolerance joins, with the load that closes it through its
+    /// beams and bodies alone (an upper bound; its contact then lowers it).
+    /// True if any joined (Newton goes on).
+    fn close_corners(&self, ws: &mut Workspace, delta: f64) -> bool {
+        let first = ws.unknowns.len() - ws.corners.len();
+        let tol = self.params.tolerance * delta.abs();
+        let mut joined = false;
+        for c in 0..ws.corners.len() {
+            if ws.corners[c].active || ws.separation[c] >= -tol {
+                continue;
+            }
+            let u = &ws.unknowns[first + c];
+            let infl = [self.bodies[0].influence(0), self.bodies[1].influence(0)];
+            let own = self.compliance(u, u, &infl, ws.slice_width);
+            ws.corners[c].active = true;
+            ws.f[first + c] = -ws.separation[c] / own;
+            joined = true;
+        }
+        joined
+    }
+}
+
+/// Starts the corners of `ws` inactive and unloaded; under load control
+/// (`load`) the pairs' starting loads are scaled back to the load.
+fn start_corners(ws: &mut Workspace, load: Option<f64>) {
+    if ws.corners.is_empty() {
+        return;
+    }
+    let first = ws.unknowns.len() - ws.corners.len();
+    for c in ws.corners.iter_mut() {
+        c.active = false;
+    }
+    ws.f[first..].fill(0.0);
+    if let Some(load) = load {
+        let sum: f64 = ws.f[..first].iter().sum();
+        if sum > 0.0 {
+            ws.f[..first].iter_mut().for_each(|f| *f *= load / sum);
+        }
+    }
+}
+
+/// Leaves the active set: a corner whose Newton steps (halved while they
+/// would make its load negative) have brought its load below `1e-12` of
+/// `scale` [N] carries none.
+fn release_corners(ws: &mut Workspace, scale: f64) {
+    let first = ws.unknowns.len() - ws.corners.len();
+    for (c, t) in ws.corners.iter_mut().enumerate() {
+        if t.active && ws.f[first + c] < 1e-12 * scale {
+            t.active = false;
+            ws.f[first + c] = 0.0;
+        }
+    }
+}
+
 /// Buffers reused across mesh positions.
 #[derive(Debug, Default)]
 struct Workspace {
@@ -892,6 +1062,11 @@ struct Workspace {
     slices: usize,
     slice_width: f64,
     unknowns: Vec<Unknown>,
+    /// The tip-corner unknowns' terms: the last `corners.len()` of
+    /// `unknowns` are corner pairs ([`super::corner`]), in order.
+    corners: Vec<CornerTerm>,
+    /// Remaining gap of each inactive corner at the current loads \[m\].
+    separation: Vec<f64>,
     f: Vec<f64>,
     x: Vec<f64>,
     y: Vec<f64>,

@@ -44,6 +44,7 @@
 mod beam;
 mod body;
 mod contact;
+mod corner;
 mod coupled;
 mod curve;
 mod fit;
@@ -62,6 +63,9 @@ pub use self::body::{
     annulus_torsion, body_compliance, influence_at, root_load, GearBody, Influence,
 };
 pub use self::contact::{depth_approach, LineContact};
+pub use self::corner::{
+    corner_approach, corner_half_width, CornerContact, CornerModel, CornerSide,
+};
 pub use self::coupled::{
     CoupledModel, CoupledParams, CoupledResult, LoadedMesh, PairLoad, StiffnessModel,
 };
