@@ -169,20 +169,27 @@ fn corner_load_slope(a: f64, tilt: f64, radius: f64, material: &Material) -> f64
 /// two teeth's centre-line points along the force \[m\] and its derivative
 /// in `q` [m^2/N], at the load `q` per unit length [N/m].
 ///
-/// `delta = q sum_i f(h_i, a(q))` with `f` the finite-depth approach of
+/// `delta = q sum_i f(h_i, b_c(q))` with `f` the finite-depth approach of
 /// [`depth_approach`] at each tooth's depth `h_i` (the contact point to the
-/// tooth's centre line along the load line) and `a` the corner contact's
-/// half length ([`corner_half_width`]) in place of the Hertz half width.
-/// Below the contact the strain field of any pressure of resultant `q` and
-/// extent `2 a` is that of the Hertzian one of half width `a` to
-/// `O((a / h)^2)` (Saint-Venant: both approach `ln(2 h / a)` per unit load,
-/// times `2 (1 - nu^2) / (pi E)`); what differs is the constant of the
-/// surface point's own flattening, within the singular zone at the corner:
-/// `ln(2)` of the bracket for a twofold error of the extent (about 15 % of
-/// the corner's contact term, a few per cent of the corner pair's
-/// compliance). The FE check cannot resolve it either: its contact
-/// elements (`m_n / 70`) are of the size of `a` and its penalty contact
-/// smears the corner's singularity.
+/// tooth's centre line along the load line) and `b_c = sqrt(3) a` in place
+/// of the Hertz half width, `a` the corner contact's half length
+/// ([`corner_half_width`]).
+///
+/// Below the contact the strain field of any pressure of resultant `q`
+/// and extent of order `a` is that of a Hertzian one to `O((a / h)^2)`
+/// (Saint-Venant): the approach per unit load is `2 (1 - nu^2) / (pi E)
+/// (ln(2 h / b) + C)`, and only the constant (the flattening within the
+/// contact, singular at the corner) depends on the pressure's shape. This
+/// model does not resolve that constant; it takes the one that makes the
+/// corner's contact the path pair's at the end of the path, where they are
+/// the same contact (no tilt, `a = b / sqrt(3)`, so `b_c = b`), which keeps
+/// K continuous where a pair leaves the path for its corner (without the
+/// `sqrt(3)` K jumps by 1.1 % there for the seed pair, `tests`). Its
+/// uncertainty: `ln(sqrt 3) = 0.55` of a bracket of about 5, some 10 % of
+/// the corner's contact term and 3 % of the corner pair's compliance. The
+/// FE check cannot resolve it either: its contact elements (`m_n / 70`)
+/// are of the size of `a` and its penalty contact smears the corner's
+/// singularity.
 pub fn corner_approach(
     q: f64,
     tilt: f64,
@@ -194,13 +201,14 @@ pub fn corner_approach(
         return (0.0, f64::INFINITY);
     }
     let a = corner_half_width(q, tilt, radius, material);
-    let da = 1.0 / corner_load_slope(a, tilt, radius, material);
+    let b = 3f64.sqrt() * a;
+    let db = 3f64.sqrt() / corner_load_slope(a, tilt, radius, material);
     let mut d = 0.0;
     let mut dd = 0.0;
     for &h in &depths {
-        let f = depth_approach(h, a, material);
+        let f = depth_approach(h, b, material);
         d += q * f;
-        dd += f + q * depth_approach_db(h, a, material) * da;
+        dd += f + q * depth_approach_db(h, b, material) * db;
     }
     (d, dd)
 }
@@ -228,7 +236,13 @@ impl CornerTerm {
     /// `q = f / (lambda width)`.
     pub fn row(&self, f: f64, width: f64, material: &Material) -> (f64, f64) {
         let l = self.closure;
-        let (d, dd) = corner_approach(f / (l * width), self.tilt, self.radius, self.depths, material);
+        let (d, dd) = corner_approach(
+            f / (l * width),
+            self.tilt,
+            self.radius,
+            self.depths,
+            material,
+        );
         (d / l, dd / (l * l * width))
     }
 }
@@ -391,7 +405,9 @@ impl CornerModel {
         // on a gear corner; both are `t` (module docs' orientation).
         let force = t;
         let own = self.family(k, q).tangent;
-        let tilt = (-(own[0] * force[0] + own[1] * force[1])).clamp(-1.0, 1.0).acos();
+        let tilt = (-(own[0] * force[0] + own[1] * force[1]))
+            .clamp(-1.0, 1.0)
+            .acos();
         let c = self.centre(k);
         let arm_k = ((q[0] - c[0]) * t[1] - (q[1] - c[1]) * t[0]).abs();
         let arms = if k == 0 {

@@ -305,10 +305,20 @@ struct Unknown {
 /// Jacobian), both times the axial correction when it is on (as the paper
 /// model), and each pair's share of `F`.
 ///
-/// Assumptions: perfect involutes (no profile errors or relief) so the
-/// contact is on the theoretical path only (no load-extended contact
-/// beyond it), no friction, rigid hubs at the bores, no coupling between
-/// slices along the face width (each slice is a plane-strain section).
+/// Load-extended contact (the transverse section, [`CoupledModel::solve_section`],
+/// with [`CoupledParams::extended_contact`]): the pair that has just left
+/// the path and the one about to enter it touch at a tip corner, outside
+/// the path, once the deflection closes the corner's exact no-load gap
+/// ([`CornerModel`]); each is an unknown of the load sharing with its gap
+/// and an active set (`f >= 0`, the remaining gap `>= 0`, one of them zero),
+/// its compliance from the beams and bodies of both teeth at their own load
+/// points and a corner contact.
+///
+/// Assumptions: perfect involutes (no profile errors or relief), sharp tip
+/// corners (no tip rounding), no friction, rigid hubs at the bores, no
+/// coupling between slices along the face width (each slice is a
+/// plane-strain section); the helical slices ([`CoupledModel::compute`],
+/// [`CoupledModel::solve_at`]) carry load on the path only.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CoupledModel {
     mesh: MeshModel,
