@@ -482,6 +482,8 @@ fn diagnostics_corner_load() {
     for (a, ts) in [
         (4.965517f64, [1912.1, 1917.718]),
         (11.793103, [1759.638, 1805.6]),
+        (5.1207, [1804.8, 1804.8]),
+        (11.9483, [1917.3, 1917.3]),
     ] {
         for t in ts {
             let k = model
@@ -490,4 +492,74 @@ fn diagnostics_corner_load() {
             println!("{a} T {t}: k {k:.5e}");
         }
     }
+}
+
+#[test]
+fn diagnostics_all_fe_rows() {
+    for (name, pair) in [
+        ("fe2d/fe.csv", GearPair::seed_paper()),
+        ("fe2d/low_load_fe.csv", GearPair::seed_paper()),
+        ("coupled/spur20/fe.csv", spur20()),
+        ("coupled/spur20/low_load_fe.csv", spur20()),
+    ] {
+        let (on, off) = (coupled(&pair, true), coupled(&pair, false));
+        let rb1 = pair.pinion.base_radius;
+        for (a, np, t, kfe) in fe_rows(name) {
+            let th = a.to_radians();
+            let k1 = on.two_step_stiffness(th, t / rb1, true).unwrap();
+            let k0 = off.two_step_stiffness(th, t / rb1, true).unwrap();
+            let r = on
+                .solve_section(&on.section_rolls(th), Some(t / rb1), 0.0)
+                .unwrap();
+            let ext: Vec<f64> = r
+                .pairs
+                .iter()
+                .filter(|p| p.extended)
+                .map(|p| p.share)
+                .collect();
+            println!(
+                "{name} {a:8.4} {np} on {:+6.2}% off {:+6.2}% ext {ext:?}",
+                100.0 * (k1 - kfe) / kfe,
+                100.0 * (k0 - kfe) / kfe
+            );
+        }
+    }
+}
+
+/// The coupled section with extended contact against the 2-D FE:
+/// all 20 positions of `fe2d/fe.csv` (1.0 mm mesh) over the mesh cycle,
+/// the targets (2 % mean, 4 % max) with the measured values as
+/// bounds, and the two extended-contact positions each; and the positions
+/// near the ends of the single zone of `coupled/corner/fe.csv` (fe-check's
+/// default 0.7 mm mesh, `docs/validation/coupled/corner/README.md`), where
+/// without the corners the model is up to 24 % below FE.
+#[test]
+fn corner_section_against_fe() {
+    let pair = GearPair::seed_paper();
+    let (on, off) = (coupled(&pair, true), coupled(&pair, false));
+    let rb1 = pair.pinion.base_radius;
+    let err = |m: &CoupledModel, a: f64, t: f64, k_fe: f64| {
+        let k = m.two_step_stiffness(a.to_radians(), t / rb1, true).unwrap();
+        100.0 * (k - k_fe) / k_fe
+    };
+    let cycle: Vec<f64> = fe_rows("fe2d/fe.csv")
+        .iter()
+        .map(|&(a, _, t, k)| err(&on, a, t, k))
+        .collect();
+    let mean = cycle.iter().map(|e| e.abs()).sum::<f64>() / cycle.len() as f64;
+    let max = cycle.iter().fold(0.0f64, |m, e| m.max(e.abs()));
+    println!(
+        "fe.csv, 20 positions: mean {mean:.2} % max {max:.2} %; corners {:+.2} % {:+.2} %",
+        cycle[8], cycle[19]
+    );
+    // Measured: mean 0.47 %, max 2.77 % (11.79 deg), 4.97 deg +1.79 %.
+    assert!(mean < 0.6 && max < 3.0, "{cycle:?}");
+    assert!(cycle[8].abs() < 2.0 && cycle[19].abs() < 3.0);
+    let mut worst: f64 = 0.0;
+    for (a, _, t, k_fe) in fe_rows("coupled/corner/fe.csv") {
+        let (e_on, e_off) = (err(&on, a, t, k_fe), err(&off, a, t, k_fe));
+        println!("corner/fe.csv {a:.4} deg: with corners {e_on:+.2} %, without {e_off:+.2} %");
+        worst = worst.max(e_on.abs());
+    }
+    assert!(worst < 2.5, "{worst}");
 }
