@@ -51,6 +51,19 @@ fn spur20() -> GearPair {
     .unwrap()
 }
 
+/// The spur pair with the seed pair's transverse section
+/// (`docs/validation/fe3d/spur_check/spur_seed.toml`).
+fn spur_seed() -> GearPair {
+    let seed = GearPairSpec::seed_paper();
+    GearPair::new(GearPairSpec {
+        normal_module: 7.449244407331385e-3,
+        normal_pressure_angle: 27.430855348317525f64.to_radians(),
+        helix_angle: 0.0,
+        ..seed
+    })
+    .unwrap()
+}
+
 /// A tooth of `which` gear placed in the frame of `corner.rs` (pinion
 /// centre at the origin, line of action `y = -r_b1`) with its loaded flank
 /// through the point of the line of action at roll distance `rho` from
@@ -479,6 +492,59 @@ fn diagnostics_corner_load() {
     let pair = GearPair::seed_paper();
     let model = coupled(&pair, true);
     let rb1 = pair.pinion.base_radius;
+    for (a, t) in [
+        (4.965517f64, 1912.0713),
+        (5.120690, 1804.7573),
+        (5.431034, 1588.7369),
+        (11.482759, 1603.6917),
+        (11.793103, 1805.5945),
+        (11.948276, 1917.3298),
+        (4.655172, 1900.0),
+        (12.258621, 1900.0),
+    ] {
+        let th = a.to_radians();
+        let rolls = model.section_rolls(th);
+        let p = pair.transverse_base_pitch;
+        let f = t / rb1;
+        let hi = model.solve_section(&rolls, Some(f), 0.0).unwrap();
+        let lo = model
+            .solve_section(&rolls, None, 0.5 * hi.approach)
+            .unwrap();
+        for s in [rolls[0].1 - p, rolls.last().unwrap().1 + p] {
+            if let Some(c) = model.corners().contact(s) {
+                if c.gap < 5e-5 {
+                    println!(
+                        "{a}: {:?} gap {:.3} um lambda {:.5} tilt {:.5}; delta_hi {:.3} um",
+                        c.side,
+                        c.gap * 1e6,
+                        c.closure,
+                        c.tilt,
+                        hi.approach * 1e6
+                    );
+                }
+            }
+        }
+        let ratio = |r: &geardyn::stiffness::LoadedMesh| {
+            let c = r
+                .pairs
+                .iter()
+                .filter(|p| p.extended)
+                .map(|p| p.load)
+                .sum::<f64>();
+            let q = r
+                .pairs
+                .iter()
+                .filter(|p| !p.extended)
+                .map(|p| p.load)
+                .sum::<f64>();
+            (c, q)
+        };
+        println!(
+            "{a}: hi (corner f, path f) {:?} lo {:?}",
+            ratio(&hi),
+            ratio(&lo)
+        );
+    }
     for (a, ts) in [
         (4.965517f64, [1912.1, 1917.718]),
         (11.793103, [1759.638, 1805.6]),
@@ -501,6 +567,7 @@ fn diagnostics_all_fe_rows() {
         ("fe2d/low_load_fe.csv", GearPair::seed_paper()),
         ("coupled/spur20/fe.csv", spur20()),
         ("coupled/spur20/low_load_fe.csv", spur20()),
+        ("fe3d/spur_check/fe2d.csv", spur_seed()),
     ] {
         let (on, off) = (coupled(&pair, true), coupled(&pair, false));
         let rb1 = pair.pinion.base_radius;
@@ -562,4 +629,74 @@ fn corner_section_against_fe() {
         worst = worst.max(e_on.abs());
     }
     assert!(worst < 2.5, "{worst}");
+    // The spur pair with the seed's transverse section, its own 2-D FE
+    // (`fe3d/spur_check/fe2d.csv`, 6 positions): one extended-contact
+    // position, 6.21 deg (-15.41 % without the corners); the others
+    // unchanged. Measured: -1.27 % there, all within 0.8 %.
+    let spur = spur_seed();
+    let (on, off) = (coupled(&spur, true), coupled(&spur, false));
+    let rb1 = spur.pinion.base_radius;
+    for (a, _, t, k_fe) in fe_rows("fe3d/spur_check/fe2d.csv") {
+        let th = a.to_radians();
+        let k_on = on.two_step_stiffness(th, t / rb1, true).unwrap();
+        let k_off = off.two_step_stiffness(th, t / rb1, true).unwrap();
+        let (e_on, e_off) = (100.0 * (k_on - k_fe) / k_fe, 100.0 * (k_off - k_fe) / k_fe);
+        println!("spur_check {a:.4} deg: with corners {e_on:+.2} %, without {e_off:+.2} %");
+        assert!(e_on.abs() < 1.5, "{a}: {e_on}");
+        if e_off.abs() > 5.0 {
+            assert!(e_on.abs() < e_off.abs() / 10.0);
+        } else {
+            assert!((k_on - k_off).abs() < 1e-9 * k_off);
+        }
+    }
+}
+
+/// The corner pair's share of the flank forces against FE
+/// (`coupled/corner/fe_corner_shares.csv`: `SOF` of the flanks of the
+/// path pair and the corner pair, at `T_hi` and at half its approach):
+/// `F_c / (F_c + F_p)` with the model's corner force `F_c = f / lambda`.
+/// Measured at 4.97 deg: model 0.287 and 0.158 against FE 0.312 and 0.190
+/// (the bounds: 0.035); the corner closes at both steps in both.
+#[test]
+fn corner_share_against_fe() {
+    let pair = GearPair::seed_paper();
+    let model = coupled(&pair, true);
+    let rb1 = pair.pinion.base_radius;
+    let p = pair.transverse_base_pitch;
+    let path = format!(
+        "{}/../../docs/validation/coupled/corner/fe_corner_shares.csv",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let text = std::fs::read_to_string(path).unwrap();
+    for line in text.lines().skip(1) {
+        let v: Vec<&str> = line.split(',').collect();
+        let (a, t): (f64, f64) = (v[0].parse().unwrap(), v[1].parse().unwrap());
+        let (fp, fc): (f64, f64) = (v[3].parse().unwrap(), v[4].parse().unwrap());
+        let th = a.to_radians();
+        let rolls = model.section_rolls(th);
+        let hi = model.solve_section(&rolls, Some(t / rb1), 0.0).unwrap();
+        let r = if v[2] == "high" {
+            hi
+        } else {
+            model
+                .solve_section(&rolls, None, 0.5 * hi.approach)
+                .unwrap()
+        };
+        let corner = r.pairs.iter().find(|q| q.extended).unwrap();
+        let s = rolls
+            .iter()
+            .map(|r| r.1)
+            .chain([rolls[0].1 - p, rolls.last().unwrap().1 + p])
+            .find(|&s| model.corners().contact(s).is_some_and(|c| c.gap < 1e-4))
+            .unwrap();
+        let lambda = model.corners().contact(s).unwrap().closure;
+        let f_c = corner.load / lambda;
+        let f_p: f64 = r.pairs.iter().filter(|q| !q.extended).map(|q| q.load).sum();
+        let (model_share, fe_share) = (f_c / (f_c + f_p), fc / (fc + fp));
+        println!(
+            "{a} {}: corner share model {model_share:.4} FE {fe_share:.4}",
+            v[2]
+        );
+        assert!((model_share - fe_share).abs() < 0.035);
+    }
 }

@@ -532,7 +532,8 @@ fn coupled_section_against_fe() {
     let mut paper_single = Vec::new();
     for (i, &(a, np, t, k_fe, k_pe)) in rows.iter().enumerate() {
         // Positions 8 and 19: FE shows load-extended contact of a second
-        // pair outside the theoretical path, which neither model has.
+        // pair outside the theoretical path, which the paper model has not;
+        // the coupled model's tip corners there: tests/stiffness_corner.rs.
         if i == 8 || i == 19 {
             continue;
         }
