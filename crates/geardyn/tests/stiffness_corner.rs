@@ -242,11 +242,10 @@ fn corner_load_points_against_the_involute() {
     for s in [g + 5e-4, g + 1.5e-3, -5e-4, -1.5e-3] {
         let c = corners.contact(s).unwrap();
         let (k, m) = match c.side {
-            CornerSide::PinionTip => (0, 1),
-            CornerSide::GearTip => (1, 0),
+            CornerSide::PinionTip => (Which::Pinion, Which::Gear),
+            CornerSide::GearTip => (Which::Gear, Which::Pinion),
         };
-        let which = |i: usize| if i == 0 { Which::Pinion } else { Which::Gear };
-        let mp = ToothProfile::new(&pair, which(m));
+        let mp = ToothProfile::new(&pair, m);
         let lp = corners.load_point(m, c.touch, [-c.force[0], -c.force[1]]);
         let r = c.touch_radius;
         let half = mp.involute_half_angle(r);
@@ -259,7 +258,7 @@ fn corner_load_points_against_the_involute() {
             lp.angle,
             alpha - half
         );
-        let kp = ToothProfile::new(&pair, which(k));
+        let kp = ToothProfile::new(&pair, k);
         let lc = corners.load_point(k, c.corner, c.force);
         let ra = kp.tip_radius;
         let own = (kp.base_radius / ra).acos() - kp.involute_half_angle(ra);
@@ -487,7 +486,12 @@ fn stiffness_is_continuous_with_the_corners() {
     assert!(a < 0.02 && b < 0.6 * a, "{a} {b}");
 }
 
+/// Prints the gaps, closure ratios, tilts and the corner and path loads at
+/// both load steps of the FE positions of `coupled/corner` (the numbers of
+/// its README): `cargo test -p geardyn --release --test stiffness_corner
+/// diagnostics -- --ignored --nocapture`.
 #[test]
+#[ignore = "prints the tables of docs/validation/coupled/corner"]
 fn diagnostics_corner_load() {
     let pair = GearPair::seed_paper();
     let model = coupled(&pair, true);
@@ -560,7 +564,10 @@ fn diagnostics_corner_load() {
     }
 }
 
+/// Prints the coupled model's error with and without the corners at every
+/// committed 2-D FE position of the three pairs (seed, spur20, spur check).
 #[test]
+#[ignore = "prints the tables of docs/validation/coupled/corner"]
 fn diagnostics_all_fe_rows() {
     for (name, pair) in [
         ("fe2d/fe.csv", GearPair::seed_paper()),

@@ -279,6 +279,14 @@ pub struct CornerModel {
     material: Material,
 }
 
+/// 0 for the pinion, 1 for the gear.
+fn index(which: Which) -> usize {
+    match which {
+        Which::Pinion => 0,
+        Which::Gear => 1,
+    }
+}
+
 /// Angle wrapped to `(-pi, pi]`.
 fn wrap(a: f64) -> f64 {
     let t = (a + PI).rem_euclid(2.0 * PI) - PI;
@@ -350,9 +358,14 @@ impl CornerModel {
         }
     }
 
-    /// Point of gear `k`'s loaded flank at radius `r` when the flank crosses
-    /// the line of action at `rho` (the inverse of the family's crossing).
-    pub fn flank_point(&self, k: usize, rho: f64, r: f64) -> [f64; 2] {
+    /// Point of `which` gear's loaded flank at radius `r`
+    /// when the flank crosses the line of action at roll distance `rho`
+    /// from `T1` \[m\] (the inverse of [`CornerModel::crossing`]).
+    pub fn flank_point(&self, which: Which, rho: f64, r: f64) -> [f64; 2] {
+        self.flank(index(which), rho, r)
+    }
+
+    fn flank(&self, k: usize, rho: f64, r: f64) -> [f64; 2] {
         let rb = self.base[k];
         let inv = involute((rb / r).min(1.0).acos());
         let c = self.centre(k);
@@ -364,19 +377,19 @@ impl CornerModel {
         [c[0] + r * psi.cos(), c[1] + r * psi.sin()]
     }
 
-    /// Line-of-action crossing \[m\] of the involute of gear `k`'s base
-    /// circle through the point `x` of the frame (`R_1`, `R_2` of the module
-    /// docs): the second method's handle for tests.
-    pub fn crossing(&self, k: usize, x: [f64; 2]) -> f64 {
-        self.family(k, x).crossing
+    /// Line-of-action crossing \[m\] of the involute of `which` gear's base
+    /// circle through the point `x` of the frame
+    /// (`R_1`, `R_2` of the module docs).
+    pub fn crossing(&self, which: Which, x: [f64; 2]) -> f64 {
+        self.family(index(which), x).crossing
     }
 
     /// The tip-corner contact of the pair at roll distance `roll` past the
     /// pinion SAP: the pinion's corner beyond the end of the path, the
     /// gear's before its start; `None` on the path, or where the touched
     /// point lies below the mating gear's form radius (the corner would meet
-    /// the fillet: not modelled; there the gap exceeds 25 um for the seed
-    /// pair, beyond the approach under the design load).
+    /// the fillet: not modelled; there the gap exceeds 20 um for the seed
+    /// pair, beyond its approach under the design load, about 15 um).
     pub fn contact(&self, roll: f64) -> Option<CornerContact> {
         let rho_f = self.rho_start + roll;
         let (k, side) = if roll > self.path {
@@ -387,7 +400,7 @@ impl CornerModel {
             return None;
         };
         let m = 1 - k;
-        let q = self.flank_point(k, rho_f, self.tip[k]);
+        let q = self.flank(k, rho_f, self.tip[k]);
         let fam = self.family(m, q);
         let gap = if k == 0 {
             rho_f - fam.crossing
@@ -431,7 +444,7 @@ impl CornerModel {
         })
     }
 
-    /// The load point in gear `k`'s tooth frame ([`LoadPoint`]) of the force
+    /// The load point in `which` gear's tooth frame ([`LoadPoint`]) of the force
     /// of direction `force` on the loaded flank of the tooth at the flank
     /// point `x` of the frame. The flank lies on the counter-clockwise side
     /// of its tooth's centre line (both families unwind counter-clockwise),
@@ -439,7 +452,11 @@ impl CornerModel {
     /// frame has `y` along it and `x` towards the loaded flank, and the
     /// angle is that of the force to the normal of the centre line,
     /// positive when it compresses the tooth (as [`LoadPoint`]).
-    pub fn load_point(&self, k: usize, x: [f64; 2], force: [f64; 2]) -> LoadPoint {
+    pub fn load_point(&self, which: Which, x: [f64; 2], force: [f64; 2]) -> LoadPoint {
+        self.load(index(which), x, force)
+    }
+
+    fn load(&self, k: usize, x: [f64; 2], force: [f64; 2]) -> LoadPoint {
         let c = self.centre(k);
         let (dx, dy) = (x[0] - c[0], x[1] - c[1]);
         let r = dx.hypot(dy);
@@ -486,8 +503,8 @@ impl CornerModel {
             CornerSide::PinionTip => 0,
             CornerSide::GearTip => 1,
         };
-        let corner_load = self.load_point(k, c.corner, c.force);
-        let touch_load = self.load_point(1 - k, c.touch, [-c.force[0], -c.force[1]]);
+        let corner_load = self.load(k, c.corner, c.force);
+        let touch_load = self.load(1 - k, c.touch, [-c.force[0], -c.force[1]]);
         let tk = self.tooth_term(k, &corner_load, &rule)?;
         let tm = self.tooth_term(1 - k, &touch_load, &rule)?;
         let teeth = if k == 0 { [tk, tm] } else { [tm, tk] };

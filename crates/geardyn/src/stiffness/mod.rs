@@ -29,6 +29,11 @@
 //!    sharing solved by Newton's method under the load: secant and tangent
 //!    K, loaded static transmission error and load shares
 //!    ([`CoupledResult`]); `docs/validation/coupled` compares it with FE.
+//!    Its transverse section ([`CoupledModel::solve_section`]) has the
+//!    load-extended contact of the tip corners outside the path of contact
+//!    ([`CornerModel`]: the exact no-load gap of a corner against the mating
+//!    involute, the corner pair's compliance, [`corner_approach`]) with an
+//!    active set in the load sharing.
 //!
 //! ```
 //! use geardyn::geometry::GearPair;
