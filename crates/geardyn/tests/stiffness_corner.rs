@@ -606,7 +606,8 @@ fn diagnostics_all_fe_rows() {
 /// bounds, and the two extended-contact positions each; and the positions
 /// near the ends of the single zone of `coupled/corner/fe.csv` (fe-check's
 /// default 0.7 mm mesh, `docs/validation/coupled/corner/README.md`), where
-/// without the corners the model is up to 24 % below FE.
+/// without the corners the model is up to 26 % below FE (measured with
+/// them: -1.06 to +2.21 %, mean 1.17 %).
 #[test]
 fn corner_section_against_fe() {
     let pair = GearPair::seed_paper();
@@ -662,8 +663,9 @@ fn corner_section_against_fe() {
 /// (`coupled/corner/fe_corner_shares.csv`: `SOF` of the flanks of the
 /// path pair and the corner pair, at `T_hi` and at half its approach):
 /// `F_c / (F_c + F_p)` with the model's corner force `F_c = f / lambda`.
-/// Measured at 4.97 deg: model 0.287 and 0.158 against FE 0.312 and 0.190
-/// (the bounds: 0.035); the corner closes at both steps in both.
+/// Measured: 4.97 deg model 0.287 and 0.158 against FE 0.312 and 0.190,
+/// 11.79 deg 0.165 against 0.198 at `T_hi` (bound 0.035), open at half the
+/// approach in both.
 #[test]
 fn corner_share_against_fe() {
     let pair = GearPair::seed_paper();
@@ -689,7 +691,12 @@ fn corner_share_against_fe() {
                 .solve_section(&rolls, None, 0.5 * hi.approach)
                 .unwrap()
         };
-        let corner = r.pairs.iter().find(|q| q.extended).unwrap();
+        let Some(corner) = r.pairs.iter().find(|q| q.extended) else {
+            // Open in the model: FE's corner force must be nil too.
+            println!("{a} {}: corner open, FE share {:.4}", v[2], fc / (fc + fp));
+            assert!(fc < 1e-3 * fp);
+            continue;
+        };
         let s = rolls
             .iter()
             .map(|r| r.1)

@@ -68,7 +68,11 @@
 //! pair on the path: the corner's tooth loaded at its tip corner in the
 //! direction of the mating flank's normal (tilted by `beta` from its own
 //! involute's normal), the mating tooth at the touched point on its
-//! involute, below its SAP. The local contact is a corner against a flank:
+//! involute, a little above its SAP (after the path the pinion's tip moves
+//! out of the gear's tooth space, before it the gear's tip has not yet
+//! moved in: 0.15 mm above the gear's SAP at 4.97 deg, 0.22 mm above the
+//! pinion's at 11.79 deg for the seed pair). The local contact is a corner
+//! against a flank:
 //! [`corner_half_width`].
 
 use std::f64::consts::{FRAC_PI_2, PI};
@@ -88,10 +92,10 @@ use crate::profile::ToothProfile;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum CornerSide {
-    /// The pinion's tip corner on the gear's flank, below the gear's SAP:
+    /// The pinion's tip corner on the gear's flank, near the gear's SAP:
     /// the leaving pair's prolonged contact (`s > g_alpha`).
     PinionTip,
-    /// The gear's tip corner on the pinion's flank, below the pinion's SAP:
+    /// The gear's tip corner on the pinion's flank, near the pinion's SAP:
     /// the entering pair's premature contact (`s < 0`).
     GearTip,
 }
@@ -387,9 +391,9 @@ impl CornerModel {
     /// The tip-corner contact of the pair at roll distance `roll` past the
     /// pinion SAP: the pinion's corner beyond the end of the path, the
     /// gear's before its start; `None` on the path, or where the touched
-    /// point lies below the mating gear's form radius (the corner would meet
-    /// the fillet: not modelled; there the gap exceeds 20 um for the seed
-    /// pair, beyond its approach under the design load, about 15 um).
+    /// point lies off the mating involute (below its form radius or beyond
+    /// its tip: far from the path, where the gap is of the order of a
+    /// millimetre).
     pub fn contact(&self, roll: f64) -> Option<CornerContact> {
         let rho_f = self.rho_start + roll;
         let (k, side) = if roll > self.path {
@@ -409,7 +413,10 @@ impl CornerModel {
         };
         let touch_roll = fam.roll - gap;
         let touch_radius = self.base[m].hypot(touch_roll);
-        if !(touch_roll > 0.0 && touch_radius >= self.profiles[m].form_radius) {
+        if !(touch_roll > 0.0
+            && touch_radius >= self.profiles[m].form_radius
+            && touch_radius <= self.tip[m])
+        {
             return None;
         }
         let t = fam.tangent;
