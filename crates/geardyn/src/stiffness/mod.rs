@@ -72,7 +72,8 @@ pub use self::corner::{
     corner_approach, corner_half_width, CornerContact, CornerModel, CornerSide,
 };
 pub use self::coupled::{
-    CoupledModel, CoupledParams, CoupledResult, LoadedMesh, PairLoad, StiffnessModel,
+    virtual_spur_pair, CoupledModel, CoupledParams, CoupledResult, LoadedMesh, PairLoad,
+    StiffnessModel, ToothSection,
 };
 pub use self::curve::{FourierSeries, MeshStiffness, StiffnessFit, StiffnessFitKind};
 pub use self::fit::{fit_errors, FitComparison, FitError};
