@@ -29,6 +29,11 @@
 //!    sharing solved by Newton's method under the load: secant and tangent
 //!    K, loaded static transmission error and load shares
 //!    ([`CoupledResult`]); `docs/validation/coupled` compares it with FE.
+//!    Its transverse section ([`CoupledModel::solve_section`]) has the
+//!    load-extended contact of the tip corners outside the path of contact
+//!    ([`CornerModel`]: the exact no-load gap of a corner against the mating
+//!    involute, the corner pair's compliance, [`corner_approach`]) with an
+//!    active set in the load sharing.
 //!
 //! ```
 //! use geardyn::geometry::GearPair;
@@ -44,6 +49,7 @@
 mod beam;
 mod body;
 mod contact;
+mod corner;
 mod coupled;
 mod curve;
 mod fit;
@@ -62,6 +68,9 @@ pub use self::body::{
     annulus_torsion, body_compliance, influence_at, root_load, GearBody, Influence,
 };
 pub use self::contact::{depth_approach, LineContact};
+pub use self::corner::{
+    corner_approach, corner_half_width, CornerContact, CornerModel, CornerSide,
+};
 pub use self::coupled::{
     virtual_spur_pair, CoupledModel, CoupledParams, CoupledResult, LoadedMesh, PairLoad,
     StiffnessModel, ToothSection,
