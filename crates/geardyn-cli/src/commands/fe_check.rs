@@ -364,17 +364,7 @@ pub fn run_pair(
     let rho_sap1 = (pair.pinion.sap_radius.powi(2) - pair.pinion.base_radius.powi(2))
         .max(0.0)
         .sqrt();
-    let last = args
-        .last
-        .unwrap_or(args.positions - 1)
-        .min(args.positions - 1);
-    if args.first > last {
-        return Err(UsageError(format!(
-            "--first {} is past the last position {last}",
-            args.first
-        ))
-        .into());
-    }
+    let last = last_position(args)?;
     for i in args.first..=last {
         let theta = period * i as f64 / args.positions as f64;
         let t0 = Instant::now();
@@ -722,6 +712,23 @@ struct Summary3d {
 /// correction) and, beside it, the same model without the axial
 /// correction (the stiffness along the transverse line of action of the
 /// slice model).
+/// The last position `--first..=--last` solves (`--last`, default and at
+/// most the last of `--positions`); an error if `--first` lies past it.
+fn last_position(args: &FeCheckArgs) -> Result<usize> {
+    let last = args
+        .last
+        .unwrap_or(args.positions - 1)
+        .min(args.positions - 1);
+    if args.first > last {
+        return Err(UsageError(format!(
+            "--first {} is past the last position {last}",
+            args.first
+        ))
+        .into());
+    }
+    Ok(last)
+}
+
 fn run_pair_3d(
     pair: &GearPair,
     stiffness: &StiffnessParams,
@@ -807,17 +814,7 @@ fn run_pair_3d(
             period,
         );
     }
-    let last = args
-        .last
-        .unwrap_or(args.positions - 1)
-        .min(args.positions - 1);
-    if args.first > last {
-        return Err(UsageError(format!(
-            "--first {} is past the last position {last}",
-            args.first
-        ))
-        .into());
-    }
+    let last = last_position(args)?;
     let mut rows = Vec::new();
     for i in args.first..=last {
         let theta = period * i as f64 / args.positions as f64;

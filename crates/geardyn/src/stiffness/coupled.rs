@@ -537,8 +537,8 @@ impl CoupledModel {
             ));
         }
         let neighbours = (pair.path_of_contact / pair.transverse_base_pitch).ceil() as usize + 1;
-        let body = |which: Which| {
-            let g = pair.gear_geometry(which);
+        let body = |p: &GearPair, which: Which, neighbours: usize| {
+            let g = p.gear_geometry(which);
             GearBody::new(
                 g.root_radius,
                 g.bore_radius,
@@ -549,23 +549,15 @@ impl CoupledModel {
                 params.body_harmonics,
             )
         };
-        let bodies = [body(Which::Pinion)?, body(Which::Gear)?];
+        let bodies = [
+            body(pair, Which::Pinion, neighbours)?,
+            body(pair, Which::Gear, neighbours)?,
+        ];
         let normal = match params.tooth_section {
             ToothSection::Normal if pair.spec.helix_angle != 0.0 => {
                 let v = virtual_spur_pair(pair)?;
-                let vbody = |which: Which| {
-                    let g = v.gear_geometry(which);
-                    GearBody::new(
-                        g.root_radius,
-                        g.bore_radius,
-                        g.root_half_angle,
-                        g.teeth,
-                        &pair.spec.material,
-                        0,
-                        params.body_harmonics,
-                    )
-                };
-                let vb = [vbody(Which::Pinion)?, vbody(Which::Gear)?];
+                // The self term alone: no neighbours.
+                let vb = [body(&v, Which::Pinion, 0)?, body(&v, Which::Gear, 0)?];
                 Some((v, vb))
             }
             _ => None,
