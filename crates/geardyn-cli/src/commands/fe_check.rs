@@ -673,10 +673,18 @@ struct Row3d {
     pe_transverse_n_per_m: f64,
     error_transverse_pct: f64,
     force_ratio: f64,
+    /// NaN for a spur pair (no axial force), which JSON writes as null.
+    #[serde(deserialize_with = "nan_if_null")]
     axial_ratio: f64,
     nodes: usize,
     elements: usize,
     run_time_s: f64,
+}
+
+/// Reads a number that may have been written as null (a NaN) back as NaN.
+fn nan_if_null<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result<f64, D::Error> {
+    use serde::Deserialize;
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
 }
 
 /// The 3D `summary.json`.
@@ -1174,5 +1182,44 @@ impl Runner {
             }
             std::thread::sleep(Duration::from_millis(50));
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A spur pair's row (axial ratio NaN, written as null) reads back, so
+    /// `--collect` works for spur studies.
+    #[test]
+    fn spur_row_round_trips_through_json() {
+        let row = Row3d {
+            position: 4,
+            pinion_angle_deg: 8.275862,
+            pairs_in_contact: 1,
+            contact_length_mm: 35.0,
+            torque_high_nm: 1751.5,
+            fe_stiffness_n_per_m: 5.84718e8,
+            pe_stiffness_n_per_m: 5.7971e8,
+            error_pct: -0.86,
+            pe_transverse_n_per_m: 5.7971e8,
+            error_transverse_pct: -0.86,
+            force_ratio: 0.999,
+            axial_ratio: f64::NAN,
+            nodes: 15152,
+            elements: 4472,
+            run_time_s: 63.6,
+        };
+        let text = serde_json::to_string(&row).unwrap();
+        assert!(text.contains("\"axial_ratio\":null"), "{text}");
+        let back: Row3d = serde_json::from_str(&text).unwrap();
+        assert!(back.axial_ratio.is_nan());
+        assert_eq!(back.fe_stiffness_n_per_m, row.fe_stiffness_n_per_m);
+        let helical = Row3d {
+            axial_ratio: 0.9995,
+            ..row
+        };
+        let back: Row3d = serde_json::from_str(&serde_json::to_string(&helical).unwrap()).unwrap();
+        assert_eq!(back.axial_ratio, 0.9995);
     }
 }
