@@ -144,7 +144,7 @@ impl OdeSystem for RelativeDynamics {
     /// The full model's right-hand side at the expanded state, reduced:
     /// the translation rows as they are, `D'` and `D'' = P1'' - P2''`;
     /// evaluated on the reduced state directly
-    /// ([`GearDynamics::eval_relative`], the same operations in the same
+    /// (`GearDynamics::eval_relative`, the same operations in the same
     /// order, so equal to the bit).
     #[inline]
     fn rhs(&self, tau: f64, r: &[f64], dr: &mut [f64]) {

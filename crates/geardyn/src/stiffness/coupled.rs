@@ -489,6 +489,11 @@ struct Unknown {
 /// its compliance from the beams and bodies of both teeth at their own load
 /// points and a corner contact.
 ///
+/// The teeth of a helical slice (beams, the body's self term, the contact's
+/// curvature and depth) are those of the section [`CoupledParams::tooth_section`]
+/// names: by default the normal section's virtual spur tooth
+/// ([`ToothSection::Normal`], with its derivation), else the transverse one.
+///
 /// Assumptions: perfect involutes (no profile errors or relief), sharp tip
 /// corners (no tip rounding), no friction, rigid hubs at the bores, no
 /// coupling between slices along the face width (each slice is a
