@@ -7,17 +7,12 @@ use geardyn::geometry::{GearPair, GearPairSpec, Which};
 use geardyn::profile::ToothProfile;
 use geardyn::stiffness::{
     corner_approach, corner_half_width, CornerModel, CornerSide, CoupledModel, CoupledParams,
-    LineContact, StiffnessParams,
+    LineContact,
 };
 use nalgebra::{DMatrix, DVector};
 
-fn section_params() -> StiffnessParams {
-    StiffnessParams {
-        slices: 1,
-        axial_correction: false,
-        ..StiffnessParams::default()
-    }
-}
+mod coupled_common;
+use coupled_common::{section_params, spur20};
 
 fn coupled(pair: &GearPair, extended: bool) -> CoupledModel {
     let params = CoupledParams {
@@ -25,30 +20,6 @@ fn coupled(pair: &GearPair, extended: bool) -> CoupledModel {
         ..CoupledParams::default()
     };
     CoupledModel::new(pair, &section_params(), &params).unwrap()
-}
-
-fn spur20() -> GearPair {
-    use geardyn::geometry::GearSpec;
-    let seed = GearPairSpec::seed_paper();
-    GearPair::new(GearPairSpec {
-        normal_module: 6e-3,
-        normal_pressure_angle: 20f64.to_radians(),
-        helix_angle: 0.0,
-        pinion: GearSpec {
-            teeth: 24,
-            face_width: 0.04,
-            profile_shift: 0.0,
-            bore_radius: 0.03,
-        },
-        gear: GearSpec {
-            teeth: 36,
-            face_width: 0.04,
-            profile_shift: 0.0,
-            bore_radius: 0.05,
-        },
-        ..seed
-    })
-    .unwrap()
 }
 
 /// The spur pair with the seed pair's transverse section

@@ -10,13 +10,8 @@ use geardyn::stiffness::{
     LoadPoint, MeshModel, Section, StiffnessParams, ToothSection,
 };
 
-fn section_params() -> StiffnessParams {
-    StiffnessParams {
-        slices: 1,
-        axial_correction: false,
-        ..StiffnessParams::default()
-    }
-}
+mod coupled_common;
+use coupled_common::{section_params, spur20};
 
 fn fe_rows(name: &str) -> Vec<(f64, u32, f64, f64, f64)> {
     let path = if name.contains('/') {
@@ -670,33 +665,6 @@ fn load_shares_against_fe() {
         n += 1;
     }
     assert_eq!(n, 2);
-}
-
-/// The second pair (not the paper's): a 20 deg spur pair 24/36, m 6 mm,
-/// b 40 mm, bores 30/50 mm, root circles below the base circles
-/// (`docs/validation/coupled/spur20/spur20.toml`).
-fn spur20() -> GearPair {
-    use geardyn::geometry::GearSpec;
-    let seed = GearPairSpec::seed_paper();
-    GearPair::new(GearPairSpec {
-        normal_module: 6e-3,
-        normal_pressure_angle: 20f64.to_radians(),
-        helix_angle: 0.0,
-        pinion: GearSpec {
-            teeth: 24,
-            face_width: 0.04,
-            profile_shift: 0.0,
-            bore_radius: 0.03,
-        },
-        gear: GearSpec {
-            teeth: 36,
-            face_width: 0.04,
-            profile_shift: 0.0,
-            bore_radius: 0.05,
-        },
-        ..seed
-    })
-    .unwrap()
 }
 
 /// The coupled model on the second pair against its own FE study
