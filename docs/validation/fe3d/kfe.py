@@ -1,18 +1,20 @@
-import sys, re
+"""Two-step mesh stiffness of a solved `geardyn fe-check --dim 3` deck:
+k = (T_2 - T_1) / (r_b1^2 (theta_2 - theta_1)), with theta_i the pinion
+bore rotation each step prescribes (least squares over the bore nodes'
+displacements) and T_i the moment of the pinion bore reactions (.dat) about
+the mean of the bore nodes. It reads 5.5-6.5 % below fe-check's own value on
+the decks tried (not traced); use it for ratios between decks of one mesh.
+
+Usage: kfe.py DECK.inp DECK.dat r_b1_m
+"""
+import os
+import re
+import sys
 inp, dat = sys.argv[1], sys.argv[2]
-L = open(inp).read().splitlines()
-# nodes
-nodes = {}
-i = 0
-while i < len(L):
-    if L[i].upper().startswith('*NODE') and not L[i].upper().startswith('*NODE PRINT'):
-        i += 1
-        while i < len(L) and not L[i].startswith('*'):
-            v = L[i].split(',')
-            nodes[int(v[0])] = (float(v[1]), float(v[2]), float(v[3]))
-            i += 1
-        continue
-    i += 1
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from ccx_deck import read_deck  # noqa: E402
+
+L, nodes, _, _ = read_deck(inp)
 # pinion bore set
 def nset(name):
     out = []
