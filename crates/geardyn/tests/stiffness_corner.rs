@@ -331,30 +331,9 @@ fn corner_contact_against_half_plane_solution() {
 }
 
 fn fe_rows(path: &str) -> Vec<(f64, u32, f64, f64)> {
-    let path = format!(
-        "{}/../../docs/validation/{path}",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    let text = std::fs::read_to_string(&path).unwrap();
-    let mut lines = text.lines();
-    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let col = |n: &str| head.iter().position(|h| *h == n).unwrap();
-    let (a, p, t, k) = (
-        col("pinion_angle_deg"),
-        col("pairs_in_contact"),
-        col("torque_high_nm"),
-        col("fe_stiffness_n_per_m"),
-    );
-    lines
-        .map(|l| {
-            let v: Vec<&str> = l.split(',').collect();
-            (
-                v[a].parse().unwrap(),
-                v[p].parse().unwrap(),
-                v[t].parse().unwrap(),
-                v[k].parse().unwrap(),
-            )
-        })
+    coupled_common::fe_rows(path)
+        .into_iter()
+        .map(|(a, p, t, k, _)| (a, p, t, k))
         .collect()
 }
 

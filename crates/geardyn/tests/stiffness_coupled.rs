@@ -11,44 +11,7 @@ use geardyn::stiffness::{
 };
 
 mod coupled_common;
-use coupled_common::{section_params, spur20};
-
-fn fe_rows(name: &str) -> Vec<(f64, u32, f64, f64, f64)> {
-    let path = if name.contains('/') {
-        format!(
-            "{}/../../docs/validation/{name}",
-            env!("CARGO_MANIFEST_DIR")
-        )
-    } else {
-        format!(
-            "{}/../../docs/validation/fe2d/{name}",
-            env!("CARGO_MANIFEST_DIR")
-        )
-    };
-    let text = std::fs::read_to_string(&path).unwrap();
-    let mut lines = text.lines();
-    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let col = |n: &str| head.iter().position(|h| *h == n).unwrap();
-    let (a, p, t, k, e) = (
-        col("pinion_angle_deg"),
-        col("pairs_in_contact"),
-        col("torque_high_nm"),
-        col("fe_stiffness_n_per_m"),
-        col("pe_stiffness_n_per_m"),
-    );
-    lines
-        .map(|l| {
-            let v: Vec<&str> = l.split(',').collect();
-            (
-                v[a].parse().unwrap(),
-                v[p].parse().unwrap(),
-                v[t].parse().unwrap(),
-                v[k].parse().unwrap(),
-                v[e].parse().unwrap(),
-            )
-        })
-        .collect()
-}
+use coupled_common::{fe_rows, section_params, spur20};
 
 /// The FE's measured quantity for the coupled section
 /// ([`CoupledModel::two_step_stiffness`]: load steps at the FE's `T_hi`

@@ -39,3 +39,43 @@ pub fn spur20() -> GearPair {
     })
     .unwrap()
 }
+
+/// The rows of an FE table of `docs/validation` (`name` with a `/`: relative
+/// to it, else in `fe2d/`): pinion angle [deg], pairs in contact, T1 at the
+/// higher load [N m], FE stiffness and the paper model's [N/m].
+pub fn fe_rows(name: &str) -> Vec<(f64, u32, f64, f64, f64)> {
+    let path = if name.contains('/') {
+        format!(
+            "{}/../../docs/validation/{name}",
+            env!("CARGO_MANIFEST_DIR")
+        )
+    } else {
+        format!(
+            "{}/../../docs/validation/fe2d/{name}",
+            env!("CARGO_MANIFEST_DIR")
+        )
+    };
+    let text = std::fs::read_to_string(&path).unwrap();
+    let mut lines = text.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |n: &str| head.iter().position(|h| *h == n).unwrap();
+    let (a, p, t, k, e) = (
+        col("pinion_angle_deg"),
+        col("pairs_in_contact"),
+        col("torque_high_nm"),
+        col("fe_stiffness_n_per_m"),
+        col("pe_stiffness_n_per_m"),
+    );
+    lines
+        .map(|l| {
+            let v: Vec<&str> = l.split(',').collect();
+            (
+                v[a].parse().unwrap(),
+                v[p].parse().unwrap(),
+                v[t].parse().unwrap(),
+                v[k].parse().unwrap(),
+                v[e].parse().unwrap(),
+            )
+        })
+        .collect()
+}
