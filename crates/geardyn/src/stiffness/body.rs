@@ -151,6 +151,12 @@ impl GearBody {
         }
     }
 
+    /// The self term: the influence of a tooth's load on the body under
+    /// that tooth (`influence(0)`, always solved).
+    pub fn self_influence(&self) -> Influence {
+        self.influences[0]
+    }
+
     /// Largest number of pitches solved.
     pub fn neighbours(&self) -> usize {
         self.influences.len() - 1
@@ -167,7 +173,7 @@ impl GearBody {
     /// `cos^2(alpha)/E [L* (u_f/S)^2 + M* (u_f/S) + P* (1 + Q* tan^2 alpha)]`
     /// (`L* = E G_22 S^2`, `M* = -2 E G_12 S`, `P* = E G_11`, `Q* = G_00 / G_11`).
     pub fn sainsot_coefficients(&self, material: &Material) -> [f64; 4] {
-        let g = self.influences[0];
+        let g = self.self_influence();
         let e = material.youngs_modulus;
         let s = self.root_arc();
         [

@@ -15,7 +15,7 @@ use super::params::StiffnessParams;
 use super::quadrature::GaussLegendre;
 use super::tooth::{beam_segment, involute_load_point, SEGMENT_QUADRATURE_POINTS};
 use crate::error::{Error, Result};
-use crate::geometry::{GearPair, Material, Which};
+use crate::geometry::{GearGeometry, GearPair, Material, Which};
 use crate::profile::ToothProfile;
 
 /// Which mesh stiffness model produces K.
@@ -226,15 +226,13 @@ impl NodeTable {
         };
         let rule = GaussLegendre::new(SEGMENT_QUADRATURE_POINTS)?;
         let material = &pair.spec.material;
-        let virtual_tooth = normal.map(|(v, vbody, body)| {
-            let vg = v.gear_geometry(which);
-            (
-                ToothProfile::new(v, which),
-                vg.pitch_radius - geo.pitch_radius,
-                pair.spec.helix_angle.cos() / pair.base_helix_angle.cos().powi(2),
-                vg.form_radius,
-                (vbody.influence(0), body.influence(0), vg.root_radius),
-            )
+        let virtual_tooth = normal.map(|(v, vbody, body)| VirtualTooth {
+            profile: ToothProfile::new(v, which),
+            geometry: *v.gear_geometry(which),
+            shift: v.gear_geometry(which).pitch_radius - geo.pitch_radius,
+            factor: pair.spec.helix_angle.cos() / pair.base_helix_angle.cos().powi(2),
+            body: vbody.self_influence(),
+            real_body: body.self_influence(),
         });
         for (i, c) in table.components().iter().enumerate() {
             let rho = table.rho_start() + table.step() * i as f64;
@@ -254,41 +252,10 @@ impl NodeTable {
                     t.normal_change.push(0.0);
                     t.normal_depth.push(load.offset / load.angle.cos());
                 }
-                Some((vprofile, shift, factor, form, (vg0, g0, vroot))) => {
-                    let rv = r + shift;
-                    if rv < *form {
-                        return Err(Error::Geometry(format!(
-                            "{which}: the contact at radius {r} m maps below the form circle \
-                             ({form} m) of the virtual normal-section tooth"
-                        )));
-                    }
-                    let below = |prof: &ToothProfile, l: &LoadPoint| -> Result<(f64, f64)> {
-                        let y = l.height - l.offset * l.angle.tan();
-                        let full = beam_segment(prof, l, f64::NEG_INFINITY, material, &rule)?;
-                        let above = beam_segment(prof, l, y, material, &rule)?;
-                        Ok((
-                            plane_strain(&full, material) - plane_strain(&above, material),
-                            l.offset / l.angle.cos(),
-                        ))
-                    };
-                    let (bt, _) = below(&profile, &load)?;
-                    let vload = involute_load_point(vprofile, rv);
-                    let (bn, dn) = below(vprofile, &vload)?;
-                    // The self term of the body under this tooth, virtual
-                    // (normal section) less real (transverse).
-                    let wt = root_load(load.angle, y_cross - geo.root_radius);
-                    let yv = vload.height - vload.offset * vload.angle.tan();
-                    let wv = root_load(vload.angle, yv - vroot);
-                    let (st, sv) = match (g0, vg0) {
-                        (Some(g0), Some(vg0)) => (
-                            body_compliance(&wt, g0, &wt),
-                            body_compliance(&wv, vg0, &wv),
-                        ),
-                        _ => (0.0, 0.0),
-                    };
-                    let (bt, bn) = (bt + st, bn + sv);
-                    t.normal_change.push(factor * bn - bt);
-                    t.normal_depth.push(dn);
+                Some(v) => {
+                    let (change, depth) = v.change(&profile, &load, geo, r, material, &rule)?;
+                    t.normal_change.push(change);
+                    t.normal_depth.push(depth);
                 }
             }
         }
@@ -312,6 +279,64 @@ impl NodeTable {
             normal_change: l(&self.normal_change),
             normal_depth: l(&self.normal_depth),
         }
+    }
+}
+
+/// One gear's virtual normal-section tooth ([`ToothSection::Normal`]).
+struct VirtualTooth {
+    profile: ToothProfile,
+    geometry: GearGeometry,
+    /// Radius shift from the real to the virtual tooth at equal height over
+    /// the reference circle \[m\].
+    shift: f64,
+    /// `cos(beta) / cos^2(beta_b)`: the virtual tooth's compliance per unit
+    /// helix length to the transverse slice's.
+    factor: f64,
+    /// Self influence of the virtual body and of the real body.
+    body: Influence,
+    real_body: Influence,
+}
+
+impl VirtualTooth {
+    /// The change `factor (beams_n + self_n) - (beams_t + self_t)` of the
+    /// tooth's own compliance [m^2/N] (plane-strain beams below the load
+    /// line's crossing of the centre line, and the body's self term) for the
+    /// real contact `load` at radius `r`, and the virtual tooth's depth from
+    /// the contact point to its centre line \[m\].
+    fn change(
+        &self,
+        profile: &ToothProfile,
+        load: &LoadPoint,
+        geo: &GearGeometry,
+        r: f64,
+        material: &Material,
+        rule: &GaussLegendre,
+    ) -> Result<(f64, f64)> {
+        let rv = r + self.shift;
+        let form = self.geometry.form_radius;
+        if rv < form {
+            return Err(Error::Geometry(format!(
+                "{}: the contact at radius {r} m maps below the form circle ({form} m) of the \
+                 virtual normal-section tooth",
+                geo.which
+            )));
+        }
+        // Beams below the crossing, body self term, depth.
+        let own = |prof: &ToothProfile, l: &LoadPoint, root: f64, g: &Influence| -> Result<_> {
+            let y = l.height - l.offset * l.angle.tan();
+            let full = beam_segment(prof, l, f64::NEG_INFINITY, material, rule)?;
+            let above = beam_segment(prof, l, y, material, rule)?;
+            let w = root_load(l.angle, y - root);
+            Ok((
+                plane_strain(&full, material) - plane_strain(&above, material)
+                    + body_compliance(&w, g, &w),
+                l.offset / l.angle.cos(),
+            ))
+        };
+        let (real, _) = own(profile, load, geo.root_radius, &self.real_body)?;
+        let vload = involute_load_point(&self.profile, rv);
+        let (virt, depth) = own(&self.profile, &vload, self.geometry.root_radius, &self.body)?;
+        Ok((self.factor * virt - real, depth))
     }
 }
 
@@ -339,17 +364,12 @@ pub fn virtual_spur_pair(pair: &GearPair) -> Result<GearPair> {
         (&mut spec.gear, &pair.gear),
     ] {
         let zn = (geo.teeth as f64 * scale).round() as u32;
-        let r_ref = spec_reference_radius(module, zn);
-        g.bore_radius *= r_ref / geo.pitch_radius;
+        // The virtual reference radius m_n z_n / 2 over the real one.
+        g.bore_radius *= 0.5 * module * zn as f64 / geo.pitch_radius;
         g.teeth = zn;
     }
     spec.helix_angle = 0.0;
     GearPair::new(spec)
-}
-
-/// Reference radius `m z / 2` of a spur gear \[m\].
-fn spec_reference_radius(module: f64, teeth: u32) -> f64 {
-    0.5 * module * teeth as f64
 }
 
 /// One tooth pair's load at one mesh position.
