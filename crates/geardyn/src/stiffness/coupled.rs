@@ -179,10 +179,11 @@ struct NodeTable {
     /// of its body) converted to the transverse slice (`cos(beta) /
     /// cos^2(beta_b)` times it), less the transverse tooth's [m^2/N]; zero
     /// for a spur pair or [`ToothSection::Transverse`].
-    normal_change: Vec<f64>,
-    /// [`ToothSection::Normal`]: the contact point's distance to the virtual
-    /// tooth's centre line along its load line \[m\] (`depth` for a spur pair).
-    normal_depth: Vec<f64>,
+    section_change: Vec<f64>,
+    /// The contact point's distance to the centre line of a helical slice's
+    /// tooth along its load line \[m\]: the virtual tooth's with
+    /// [`ToothSection::Normal`], else (and for a spur pair) `depth`.
+    section_depth: Vec<f64>,
 }
 
 /// Values of a [`NodeTable`] at a table coordinate.
@@ -194,8 +195,8 @@ struct NodeValues {
     w: [f64; 3],
     depth: f64,
     rho: f64,
-    normal_change: f64,
-    normal_depth: f64,
+    section_change: f64,
+    section_depth: f64,
 }
 
 impl NodeTable {
@@ -221,8 +222,8 @@ impl NodeTable {
             uf: Vec::with_capacity(n),
             depth: Vec::with_capacity(n),
             rho: Vec::with_capacity(n),
-            normal_change: Vec::with_capacity(n),
-            normal_depth: Vec::with_capacity(n),
+            section_change: Vec::with_capacity(n),
+            section_depth: Vec::with_capacity(n),
         };
         let rule = GaussLegendre::new(SEGMENT_QUADRATURE_POINTS)?;
         let material = &pair.spec.material;
@@ -245,17 +246,18 @@ impl NodeTable {
             t.beam_above.push(plane_strain(&above, material));
             t.alpha.push(load.angle);
             t.uf.push(y_cross - geo.root_radius);
-            t.depth.push(load.offset / load.angle.cos());
+            let depth = load.offset / load.angle.cos();
+            t.depth.push(depth);
             t.rho.push(rho);
             match &virtual_tooth {
                 None => {
-                    t.normal_change.push(0.0);
-                    t.normal_depth.push(load.offset / load.angle.cos());
+                    t.section_change.push(0.0);
+                    t.section_depth.push(depth);
                 }
                 Some(v) => {
                     let (change, depth) = v.change(&profile, &load, geo, r, material, &rule)?;
-                    t.normal_change.push(change);
-                    t.normal_depth.push(depth);
+                    t.section_change.push(change);
+                    t.section_depth.push(depth);
                 }
             }
         }
@@ -276,8 +278,8 @@ impl NodeTable {
             w: root_load(l(&self.alpha), l(&self.uf)),
             depth: l(&self.depth),
             rho: l(&self.rho),
-            normal_change: l(&self.normal_change),
-            normal_depth: l(&self.normal_depth),
+            section_change: l(&self.section_change),
+            section_depth: l(&self.section_depth),
         }
     }
 }
@@ -526,6 +528,10 @@ pub struct CoupledModel {
     bodies: [GearBody; 2],
     material: Material,
     cos_beta_b: f64,
+    /// Factor on a helical slice's equivalent radius of curvature:
+    /// `1 / cos(beta_b)` (the normal section's) with [`ToothSection::Normal`]
+    /// teeth, else 1.
+    slice_radius_factor: f64,
     teeth: (u32, u32),
     params: CoupledParams,
     corners: CornerModel,
@@ -597,6 +603,10 @@ impl CoupledModel {
             bodies,
             material: pair.spec.material,
             cos_beta_b: pair.base_helix_angle.cos(),
+            slice_radius_factor: match params.tooth_section {
+                ToothSection::Normal => 1.0 / pair.base_helix_angle.cos(),
+                ToothSection::Transverse => 1.0,
+            },
             teeth: (pair.pinion.teeth, pair.gear.teeth),
             params: *params,
             corners: CornerModel::new(pair),
@@ -663,22 +673,12 @@ impl CoupledModel {
             }
             let p = self.nodes[0].at(u);
             let g = self.nodes[1].at(n - u);
-            let radius = p.rho * g.rho / (p.rho + g.rho);
-            let (beam, contact) = match self.params.tooth_section {
-                ToothSection::Transverse => (
-                    self.beam_part(total, &p, &g, hertz),
-                    LineContact {
-                        radius,
-                        depths: [p.depth, g.depth],
-                    },
-                ),
-                ToothSection::Normal => (
-                    self.beam_part(total, &p, &g, hertz) + p.normal_change + g.normal_change,
-                    LineContact {
-                        radius: radius / self.cos_beta_b,
-                        depths: [p.normal_depth, g.normal_depth],
-                    },
-                ),
+            // The tables hold the slice's section (zero change and the
+            // transverse depth unless the teeth are in the normal section).
+            let beam = self.beam_part(total, &p, &g, hertz) + p.section_change + g.section_change;
+            let contact = LineContact {
+                radius: self.slice_radius_factor * p.rho * g.rho / (p.rho + g.rho),
+                depths: [p.section_depth, g.section_depth],
             };
             out.push(Unknown {
                 mesh_index: m,
