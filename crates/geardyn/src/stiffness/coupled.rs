@@ -862,19 +862,19 @@ impl CoupledModel {
     }
 
     fn workspace(&self, section: bool) -> Workspace {
+        // A transverse section: one slice over the face width, plane
+        // contact, no axial correction.
+        let (contact_factor, correction, slices) = if section {
+            (1.0, 1.0, 1)
+        } else {
+            let m = &self.mesh;
+            (1.0 / self.cos_beta_b, m.correction(), m.params().slices)
+        };
         Workspace {
-            contact_factor: if section { 1.0 } else { 1.0 / self.cos_beta_b },
-            correction: if section { 1.0 } else { self.mesh.correction() },
-            slices: if section {
-                1
-            } else {
-                self.mesh.params().slices
-            },
-            slice_width: if section {
-                self.mesh.face_width()
-            } else {
-                self.mesh.face_width() / self.mesh.params().slices as f64
-            },
+            contact_factor,
+            correction,
+            slices,
+            slice_width: self.mesh.face_width() / slices as f64,
             ..Workspace::default()
         }
     }
