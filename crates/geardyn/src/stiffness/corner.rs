@@ -79,11 +79,10 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 use serde::Serialize;
 
-use super::beam::{LoadPoint, ToothCompliance};
-use super::body::root_load;
+use super::beam::LoadPoint;
 use super::contact::{depth_approach, depth_approach_db};
 use super::quadrature::GaussLegendre;
-use super::tooth::{beam_segment, SEGMENT_QUADRATURE_POINTS};
+use super::tooth::{tooth_term, ToothTerm, SEGMENT_QUADRATURE_POINTS};
 use crate::error::Result;
 use crate::geometry::{involute, GearPair, Material, Which};
 use crate::profile::ToothProfile;
@@ -249,16 +248,6 @@ impl CornerTerm {
         );
         (d / l, dd / (l * l * width))
     }
-}
-
-/// One tooth's part of the corner pair: plane-strain beams from the root
-/// to the load line's crossing of the centre line [m^2/N], root load
-/// vector ([`root_load`]) and the depth of the contact to the centre line \[m\].
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) struct ToothTerm {
-    pub beam: f64,
-    pub w: [f64; 3],
-    pub depth: f64,
 }
 
 /// The corner pair's parts for an unknown of the load sharing.
@@ -479,24 +468,9 @@ impl CornerModel {
         }
     }
 
-    /// Gear `k`'s tooth under the load `load`: plane-strain beams (bending
-    /// and axial compression with `E / (1 - nu^2)`, shear with `G`) from the
-    /// root up to the load line's crossing of the centre line, the rest of
-    /// the beam being the contact's (as [`super::CoupledModel`]), the root
-    /// load and the contact's depth.
+    /// Gear `k`'s tooth under the load `load` ([`tooth_term`]).
     fn tooth_term(&self, k: usize, load: &LoadPoint, rule: &GaussLegendre) -> Result<ToothTerm> {
-        let p = &self.profiles[k];
-        let m = &self.material;
-        let nu = m.poisson_ratio;
-        let y_cross = load.height - load.offset * load.angle.tan();
-        let whole = beam_segment(p, load, p.y_root(), m, rule)?;
-        let above = beam_segment(p, load, y_cross, m, rule)?;
-        let ps = |c: &ToothCompliance| (c.bending + c.axial) * (1.0 - nu * nu) + c.shear;
-        Ok(ToothTerm {
-            beam: (ps(&whole) - ps(&above)).max(0.0),
-            w: root_load(load.angle, y_cross - self.root[k]),
-            depth: load.offset / load.angle.cos(),
-        })
+        tooth_term(&self.profiles[k], load, self.root[k], &self.material, rule)
     }
 
     /// The corner pair at roll distance `roll` for the load sharing, or

@@ -5,7 +5,7 @@ use std::f64::consts::TAU;
 
 use serde::{Deserialize, Serialize};
 
-use super::beam::{LoadPoint, ToothCompliance};
+use super::beam::LoadPoint;
 use super::body::{body_compliance, root_load, GearBody, Influence};
 use super::contact::LineContact;
 use super::corner::{CornerModel, CornerTerm};
@@ -13,7 +13,10 @@ use super::curve::MeshStiffness;
 use super::mesh::{MeshModel, SliceContact};
 use super::params::StiffnessParams;
 use super::quadrature::GaussLegendre;
-use super::tooth::{beam_segment, involute_load_point, SEGMENT_QUADRATURE_POINTS};
+use super::tooth::{
+    beam_segment, involute_load_point, plane_strain, tooth_term, ToothTerm,
+    SEGMENT_QUADRATURE_POINTS,
+};
 use crate::error::{Error, Result};
 use crate::geometry::{GearGeometry, GearPair, Material, Which};
 use crate::profile::ToothProfile;
@@ -323,30 +326,21 @@ impl VirtualTooth {
                 geo.which
             )));
         }
-        // Beams below the crossing, body self term, depth.
-        let own = |prof: &ToothProfile, l: &LoadPoint, root: f64, g: &Influence| -> Result<_> {
-            let y = l.height - l.offset * l.angle.tan();
-            let full = beam_segment(prof, l, f64::NEG_INFINITY, material, rule)?;
-            let above = beam_segment(prof, l, y, material, rule)?;
-            let w = root_load(l.angle, y - root);
-            Ok((
-                plane_strain(&full, material) - plane_strain(&above, material)
-                    + body_compliance(&w, g, &w),
-                l.offset / l.angle.cos(),
-            ))
-        };
-        let (real, _) = own(profile, load, geo.root_radius, &self.real_body)?;
+        let real = tooth_term(profile, load, geo.root_radius, material, rule)?;
         let vload = involute_load_point(&self.profile, rv);
-        let (virt, depth) = own(&self.profile, &vload, self.geometry.root_radius, &self.body)?;
-        Ok((self.factor * virt - real, depth))
+        let virt = tooth_term(
+            &self.profile,
+            &vload,
+            self.geometry.root_radius,
+            material,
+            rule,
+        )?;
+        let own = |t: &ToothTerm, g: &Influence| t.beam + body_compliance(&t.w, g, &t.w);
+        Ok((
+            self.factor * own(&virt, &self.body) - own(&real, &self.real_body),
+            virt.depth,
+        ))
     }
-}
-
-/// The plane-strain beam compliance of `c` (bending and axial compression
-/// with `E / (1 - nu^2)`, shear with `G`; its foundation ignored) [m^2/N].
-fn plane_strain(c: &ToothCompliance, material: &Material) -> f64 {
-    let nu = material.poisson_ratio;
-    (c.bending + c.axial) * (1.0 - nu * nu) + c.shear
 }
 
 /// The virtual spur pair of the normal section of `pair` (ISO 6336-1:2019

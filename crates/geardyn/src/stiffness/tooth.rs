@@ -331,6 +331,45 @@ pub(crate) fn beam_segment(
     Ok(m.compliance(y0, load, material))
 }
 
+/// Plane-strain beam compliance of `c` [m^2/N]: bending and axial
+/// compression with `E / (1 - nu^2)`, shear with `G` (its foundation ignored).
+pub(crate) fn plane_strain(c: &ToothCompliance, material: &Material) -> f64 {
+    let nu = material.poisson_ratio;
+    (c.bending + c.axial) * (1.0 - nu * nu) + c.shear
+}
+
+/// One healthy tooth under one load as the coupled model takes it: the
+/// plane-strain beams from the root up to the load line's crossing of the
+/// centre line [m^2/N] (above it the finite-depth contact covers the
+/// tooth), the generalized root load vector (`super::body::root_load`) and the
+/// contact's depth to the centre line along the load line \[m\].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct ToothTerm {
+    pub beam: f64,
+    pub w: [f64; 3],
+    pub depth: f64,
+}
+
+/// The [`ToothTerm`] of `profile`'s tooth (root circle `root_radius` \[m\])
+/// under `load`, its beams by [`beam_segment`] with `rule`; no beam (0)
+/// where the crossing lies below the root level.
+pub(crate) fn tooth_term(
+    profile: &ToothProfile,
+    load: &LoadPoint,
+    root_radius: f64,
+    material: &Material,
+    rule: &GaussLegendre,
+) -> Result<ToothTerm> {
+    let y_cross = load.height - load.offset * load.angle.tan();
+    let whole = beam_segment(profile, load, profile.y_root(), material, rule)?;
+    let above = beam_segment(profile, load, y_cross, material, rule)?;
+    Ok(ToothTerm {
+        beam: (plane_strain(&whole, material) - plane_strain(&above, material)).max(0.0),
+        w: super::body::root_load(load.angle, y_cross - root_radius),
+        depth: load.offset / load.angle.cos(),
+    })
+}
+
 /// Break points of a damaged section: heights on the fillet, radii on the involute.
 struct Cuts {
     fillet: Vec<f64>,
