@@ -9,7 +9,8 @@ use std::path::Path;
 use std::process::Command;
 
 use geardyn::fe::{
-    find_table, parse_dat, ContactPair, FaceSet, GeoScript, Mesh2d, Motion, PlaneStrainDeck,
+    find_contact_force, find_table, parse_contact_forces, parse_dat, ContactPair, FaceSet,
+    GeoScript, Mesh2d, Motion, PlaneStrainDeck,
 };
 use geardyn::geometry::Material;
 
@@ -128,6 +129,7 @@ fn rotated_hub_moment_matches_timoshenko_beam() {
         ]],
         print_reactions: vec!["RIGHT".into()],
         print_displacements: vec![],
+        print_contact_forces: false,
     }
     .write()
     .unwrap();
@@ -213,10 +215,12 @@ fn stacked_blocks_in_contact_match_uniaxial_plane_strain() {
         ]],
         print_reactions: vec!["BOTTOM".into()],
         print_displacements: vec![],
+        print_contact_forces: true,
     }
     .write()
     .unwrap();
-    let tables = parse_dat(&solve(dir.path(), deck)).unwrap();
+    let dat = solve(dir.path(), deck);
+    let tables = parse_dat(&dat).unwrap();
     let f = find_table(&tables, "forces", "NBOTTOM", 1.0)
         .unwrap()
         .total()[1];
@@ -228,6 +232,22 @@ fn stacked_blocks_in_contact_match_uniaxial_plane_strain() {
         err.abs() < 1e-3,
         "force {f:.3} N, uniaxial {exact:.3} N, error {:.4} %",
         100.0 * err
+    );
+    // The contact force CalculiX integrates over the slave surface (the
+    // upper block's bottom): the lower block pushes it up with the whole
+    // load, at the middle of the face (x = w / 2: moment about the origin
+    // `M_z = (w / 2) F_y`).
+    let cf = parse_contact_forces(&dat).unwrap();
+    let c = find_contact_force(&cf, 0, 1.0).unwrap();
+    eprintln!(
+        "blocks: contact force {:?} N, moment {:?} N m",
+        c.force, c.moment
+    );
+    assert!((c.force[1] / exact - 1.0).abs() < 1e-3, "{c:?} {exact}");
+    assert!(c.force[0].abs() < 1e-6 * exact, "{c:?}");
+    assert!(
+        (c.moment[2] / (0.5 * w * c.force[1]) - 1.0).abs() < 1e-3,
+        "{c:?}"
     );
 }
 
@@ -295,6 +315,7 @@ fn probed_displacements_match_uniaxial_plane_strain() {
         ]],
         print_reactions: vec![],
         print_displacements: vec![("PROBES".into(), nodes)],
+        print_contact_forces: false,
     }
     .write()
     .unwrap();

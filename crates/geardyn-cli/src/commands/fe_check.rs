@@ -10,7 +10,8 @@
 //! and reads the results; this command runs the two programs, one mesh
 //! position after the other, and writes `fe.csv`, `summary.json` and, per
 //! position, the `.geo` script, the Gmsh mesh (`*_mesh.inp`) and the
-//! CalculiX deck (`*.inp`) with its results (`.dat`, `.sta`); with
+//! CalculiX deck (`*.inp`) with its results (`.dat`, `.sta`); for `--dim 2`
+//! also `pair_forces.csv`, each tooth pair's contact force and share; with
 //! `--probe` (2D) also `posNN_probes.csv`, the displacements on the load
 //! line and the root arcs of the loaded teeth.
 
@@ -24,7 +25,7 @@ use std::time::{Duration, Instant};
 use anyhow::{anyhow, bail, Context, Result};
 use geardyn::fe::{
     mesh_position, Fe2dCase, Fe2dModel, Fe2dParams, Fe3dCase, Fe3dModel, Fe3dParams, Fe3dPoint,
-    FePoint, Mesh2d, Mesh3d, ProbeKind, ProbeResults,
+    FePairForce, FePoint, Mesh2d, Mesh3d, ProbeKind, ProbeResults,
 };
 use geardyn::geometry::GearPair;
 use geardyn::geometry::Which;
@@ -376,12 +377,17 @@ pub fn run_pair(
         .max(0.0)
         .sqrt();
     let last = last_position(args)?;
+    let mut pair_forces = Vec::new();
     for i in args.first..=last {
         let theta = period * i as f64 / args.positions as f64;
         let t0 = Instant::now();
         let stem = format!("pos{i:02}");
         let (pt, case, mesh, probes) =
             runner.solve(&model, theta, &args.out, &stem, probe_depths.as_deref())?;
+        let dat_file = args.out.join(format!("{stem}.dat"));
+        let dat = fs::read_to_string(&dat_file)
+            .with_context(|| format!("reading {}", dat_file.display()))?;
+        pair_forces.push((i, theta, model.pair_forces(&case, &dat)?));
         if let Some(pr) = &probes {
             write_probes(&args.out.join(format!("{stem}_probes.csv")), i, theta, pr)?;
         }
@@ -516,6 +522,7 @@ pub fn run_pair(
             .size(4),
         )
         .save(args.out.join("fe_stiffness"))?;
+    write_pair_forces(&args.out.join("pair_forces.csv"), &pair_forces)?;
     write_outputs(
         &args.out,
         &rows,
@@ -604,6 +611,33 @@ fn write_outputs(
         serde_json::to_string_pretty(&summary)?,
     )?;
     Ok(())
+}
+
+/// Writes `pair_forces.csv`: per position and tooth pair that can touch,
+/// its contact force at both load steps (CalculiX's integrated contact
+/// pressure on the pinion flank), the torque it carries about the pinion
+/// centre, and its share of the summed forces at the higher load.
+fn write_pair_forces(path: &Path, positions: &[(usize, f64, Vec<FePairForce>)]) -> Result<()> {
+    let mut csv = String::from("position,pinion_angle_deg,pinion_tooth,roll_distance_mm,on_path,force_low_n,force_high_n,torque_low_nm,torque_high_nm,share_high\n");
+    for (i, theta, pairs) in positions {
+        let total: f64 = pairs.iter().map(|p| p.force[1]).sum();
+        for p in pairs {
+            let _ = writeln!(
+                csv,
+                "{i},{:.6},{},{:.4},{},{:.3},{:.3},{:.4},{:.4},{:.5}",
+                theta.to_degrees(),
+                p.pinion_tooth,
+                p.roll_distance * 1e3,
+                p.on_path,
+                p.force[0],
+                p.force[1],
+                p.torque[0],
+                p.torque[1],
+                p.force[1] / total
+            );
+        }
+    }
+    write_atomic(path, csv.as_bytes())
 }
 
 /// Writes the probes of position `i` (pinion angle `theta`) as CSV: per

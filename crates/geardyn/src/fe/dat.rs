@@ -1,4 +1,5 @@
-//! Reading CalculiX `.dat` result files (the `*NODE PRINT` tables).
+//! Reading CalculiX `.dat` result files (the `*NODE PRINT` tables and the
+//! `*CONTACT PRINT` contact-force statistics).
 
 use super::inp::Mesh2d;
 use crate::error::{Error, Result};
@@ -110,6 +111,100 @@ pub fn find_table<'a>(
     })
 }
 
+/// The total contact force of one contact pair at one time, from
+/// `*CONTACT PRINT, SLAVE=s, MASTER=m` with `CF` (CalculiX 2.20 manual,
+/// `*CONTACT PRINT`): the force of the contact pressure on the slave
+/// surface, integrated over its contact elements, and its moment about the
+/// origin. For a frictionless pair it is the whole force the two surfaces
+/// exchange, so it measures a tooth pair's load directly (not through the
+/// stresses of the elements next to the flank).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactForce {
+    /// Index `i` of the pair's surfaces `S<i>` / `M<i>` (the decks' names).
+    pub pair: usize,
+    /// Step time (1 at the end of the first static step, 2 of the second, ...).
+    pub time: f64,
+    /// Total force on the slave surface `(F_x, F_y, F_z)` \[N\].
+    pub force: [f64; 3],
+    /// Its moment about the origin `(M_x, M_y, M_z)` \[N m\].
+    pub moment: [f64; 3],
+}
+
+/// Parses the contact-force statistics of a CalculiX `.dat` file: each block
+/// starts `statistics for slave set S<i>, master set M<i> and time <t>`,
+/// and the first line of numbers after it holds the total force and its
+/// moment about the origin (six numbers). Blocks of other surface names are
+/// skipped.
+///
+/// # Errors
+/// [`Error::Numerical`] when a block has no time or its force line does not
+/// hold six numbers.
+pub fn parse_contact_forces(text: &str) -> Result<Vec<ContactForce>> {
+    const HEAD: &str = "statistics for slave set ";
+    let lines: Vec<&str> = text.lines().map(str::trim).collect();
+    let mut out = Vec::new();
+    for (i, s) in lines.iter().enumerate() {
+        let Some(rest) = s.strip_prefix(HEAD) else {
+            continue;
+        };
+        let bad =
+            |what: &str| Error::Numerical(format!("CalculiX .dat line {}: {what} in `{s}`", i + 1));
+        let (sets, time) = rest
+            .split_once(" and time ")
+            .ok_or_else(|| bad("no time"))?;
+        let time: f64 = time.trim().parse().map_err(|_| bad("bad time"))?;
+        let (slave, master) = sets
+            .split_once(", master set ")
+            .ok_or_else(|| bad("no master set"))?;
+        let index = |name: &str, prefix: char| {
+            name.trim()
+                .strip_prefix(prefix)
+                .and_then(|n| n.parse::<usize>().ok())
+        };
+        let (Some(pair), Some(m)) = (index(slave, 'S'), index(master, 'M')) else {
+            continue;
+        };
+        if pair != m {
+            continue;
+        }
+        // The first line after the header that starts with a number.
+        let numbers = lines[i + 1..]
+            .iter()
+            .find(|l| {
+                l.split_whitespace()
+                    .next()
+                    .is_some_and(|w| w.parse::<f64>().is_ok())
+            })
+            .ok_or_else(|| bad("no force line"))?;
+        let v: Vec<f64> = numbers
+            .split_whitespace()
+            .map(str::parse)
+            .collect::<std::result::Result<_, _>>()
+            .map_err(|_| bad("bad force line"))?;
+        if v.len() != 6 {
+            return Err(bad("a force line without six numbers"));
+        }
+        out.push(ContactForce {
+            pair,
+            time,
+            force: [v[0], v[1], v[2]],
+            moment: [v[3], v[4], v[5]],
+        });
+    }
+    Ok(out)
+}
+
+/// The contact force of pair `pair` at step time `time` (within 1e-9).
+pub fn find_contact_force(
+    forces: &[ContactForce],
+    pair: usize,
+    time: f64,
+) -> Option<&ContactForce> {
+    forces
+        .iter()
+        .find(|f| f.pair == pair && (f.time - time).abs() < 1e-9)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -125,5 +220,24 @@ mod tests {
         // Node 2 at (1,0): M = 1*(-2) - 0 = -2; node 3 at (0,1): M = 0 - 1*(-1) = 1.
         assert_eq!(t[0].moment_about(&mesh, [0.0, 0.0]).unwrap(), -1.0);
         assert!(find_table(&t, "forces", "nhub", 2.0).is_some());
+    }
+
+    /// The block CalculiX 2.20 writes for `*CONTACT PRINT` / `CF` (an open
+    /// pair prints zeros and NaN), between node tables that still parse.
+    #[test]
+    fn parses_contact_force_statistics() {
+        let text = " statistics for slave set S0, master set M0 and time  0.1000000E+01\n\n   total surface force (fx,fy,fz) and moment about the origin (mx,my,mz)\n\n    0.000000E+00  0.000000E+00  0.000000E+00  0.000000E+00  0.000000E+00  0.000000E+00\n\n   center of gravity and mean normal\n\n             NaN           NaN           NaN           NaN           NaN           NaN\n\n statistics for slave set S1, master set M1 and time  0.2000000E+01\n\n   total surface force (fx,fy,fz) and moment about the origin (mx,my,mz)\n\n    6.668401E+03 -3.460778E+03 -1.193945E-13  2.005456E-06  3.879112E-06 -7.202963E+02\n\n   center of gravity and mean normal\n\n    5.503244E-03  1.051600E-01  2.098645E-16 -8.875852E-01  4.606427E-01  1.387576E-17\n\n forces (fx,fy,fz) for set NHUB and time  0.2000000E+01\n\n         2  2.0E+00  0.0E+00  0.0E+00\n";
+        let f = parse_contact_forces(text).unwrap();
+        assert_eq!(f.len(), 2);
+        assert_eq!((f[0].pair, f[0].time, f[0].force), (0, 1.0, [0.0; 3]));
+        let one = find_contact_force(&f, 1, 2.0).unwrap();
+        assert_eq!(one.force[0], 6.668401e3);
+        assert_eq!(one.moment[2], -7.202963e2);
+        assert!(find_contact_force(&f, 1, 1.0).is_none());
+        let t = parse_dat(text).unwrap();
+        assert_eq!(t.len(), 1);
+        assert_eq!(t[0].rows, vec![(2, [2.0, 0.0, 0.0])]);
+        let broken = text.replace("-7.202963E+02", "");
+        assert!(parse_contact_forces(&broken).is_err());
     }
 }

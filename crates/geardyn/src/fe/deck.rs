@@ -87,6 +87,10 @@ pub struct PlaneStrainDeck<'a> {
     /// table `displacements` of [`super::parse_dat`]), e.g. the nodes of the
     /// elements that contain probe points ([`super::Mesh2d::locate`]).
     pub print_displacements: Vec<(String, Vec<u64>)>,
+    /// Print each contact pair's total force at the end of each step
+    /// (`*CONTACT PRINT, SLAVE=S<i>, MASTER=M<i>` / `CF`; read with
+    /// [`super::parse_contact_forces`]). Output only: the solution is the same.
+    pub print_contact_forces: bool,
 }
 
 /// Upper-case CalculiX-safe set name.
@@ -280,6 +284,11 @@ impl PlaneStrainDeck<'_> {
             }
             for (name, _) in &self.print_displacements {
                 let _ = writeln!(o, "*NODE PRINT, NSET={}\nU", set_name(name));
+            }
+            if self.print_contact_forces {
+                for i in 0..self.contacts.len() {
+                    let _ = writeln!(o, "*CONTACT PRINT, SLAVE=S{i}, MASTER=M{i}\nCF");
+                }
             }
             o.push_str("*END STEP\n");
         }

@@ -4,7 +4,7 @@ use std::f64::consts::PI;
 
 use serde::Serialize;
 
-use super::dat::{find_table, parse_dat};
+use super::dat::{find_contact_force, find_table, parse_contact_forces, parse_dat};
 use super::deck::{ContactPair, FaceSet, Motion, PlaneStrainDeck};
 use super::geo::GeoScript;
 use super::inp::Mesh2d;
@@ -667,6 +667,27 @@ pub struct FePoint {
     pub elements: usize,
 }
 
+/// One tooth pair's contact force in the FE solution, at both load steps.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct FePairForce {
+    /// Pinion tooth index k of the pair ([`PairPosition::pinion_tooth`]).
+    pub pinion_tooth: i32,
+    /// Roll distance of its theoretical contact point \[m\]
+    /// ([`PairPosition::roll_distance`]; outside `[0, g_alpha]` for a pair
+    /// off the path, which can touch only at a tip corner).
+    pub roll_distance: f64,
+    /// Whether the theoretical contact point is on the path of contact.
+    pub on_path: bool,
+    /// Magnitude of the in-plane contact force on the pinion flank at the
+    /// end of steps 1 and 2 \[N\] (CalculiX's `CF`: the contact pressure
+    /// integrated over the slave surface).
+    pub force: [f64; 2],
+    /// The torque it carries about the pinion centre at steps 1 and 2
+    /// \[N m\]: minus the force's moment on the pinion, so that the pairs'
+    /// torques add up to the hub's `T_1`.
+    pub torque: [f64; 2],
+}
+
 impl Fe2dModel {
     /// The model of `pair` with `params`.
     ///
@@ -993,6 +1014,7 @@ impl Fe2dModel {
             steps: vec![step(steps.low), step(steps.high)],
             print_reactions: vec![names::PINION_BORE.into(), names::GEAR_BORE.into()],
             print_displacements: probes,
+            print_contact_forces: true,
         }
         .write()
     }
@@ -1039,6 +1061,43 @@ impl Fe2dModel {
             nodes: mesh.node_count(),
             elements: mesh.surface_element_count(),
         })
+    }
+
+    /// Each tooth pair's contact force from the CalculiX `.dat` text of a
+    /// deck of [`Fe2dModel::deck`] (every pair of `case`; the decks print
+    /// `*CONTACT PRINT` / `CF` per pair). A pair's share of the load is its
+    /// force over the sum; unlike the stresses of the elements along a
+    /// flank, the integrated contact pressure balances the hub torque
+    /// (`sum torque = T_1` to CalculiX's tolerance), also for a pair that
+    /// touches at a tip corner.
+    ///
+    /// # Errors
+    /// [`Error::Numerical`] when the `.dat` text lacks a pair's force at
+    /// the end of either step (a deck without the print requests, or
+    /// CalculiX did not converge).
+    pub fn pair_forces(&self, case: &Fe2dCase, dat: &str) -> Result<Vec<FePairForce>> {
+        let forces = parse_contact_forces(dat)?;
+        (0..case.contact_pairs)
+            .map(|i| {
+                let pp = &case.position.pairs[i];
+                let at = |time: f64| {
+                    find_contact_force(&forces, i, time).ok_or_else(|| {
+                        Error::Numerical(format!(
+                            "CalculiX wrote no contact force for pair S{i} / M{i} (pinion tooth {}) at the end of step {time}",
+                            pp.pinion_tooth
+                        ))
+                    })
+                };
+                let (lo, hi) = (at(1.0)?, at(2.0)?);
+                Ok(FePairForce {
+                    pinion_tooth: pp.pinion_tooth,
+                    roll_distance: pp.roll_distance,
+                    on_path: pp.in_contact,
+                    force: [lo.force[0].hypot(lo.force[1]), hi.force[0].hypot(hi.force[1])],
+                    torque: [-lo.moment[2], -hi.moment[2]],
+                })
+            })
+            .collect()
     }
 
     /// The reference (potential-energy or other) mesh stiffness of the same

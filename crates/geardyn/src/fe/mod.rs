@@ -44,7 +44,8 @@
 //!   with built-in pre- and post-processing facilities, Int. J. Numer. Meth.
 //!   Engng 79 (2009) 1309-1331; Gmsh 4.8 reference manual.
 //! - G. Dhondt, CalculiX CrunchiX User's Manual, version 2.20 (plane strain
-//!   elements, `*CONTACT PAIR`, `*SURFACE BEHAVIOR`, `*NODE PRINT`).
+//!   elements, `*CONTACT PAIR`, `*SURFACE BEHAVIOR`, `*NODE PRINT`,
+//!   `*CONTACT PRINT`).
 //! - The seed paper's FE check (five tooth pairs, 3500 N m on the driven
 //!   gear; `shared/seed/NOTES.md` for its stiffness definition).
 
@@ -58,12 +59,14 @@ mod inp;
 mod inp3d;
 mod probe;
 
-pub use self::dat::{find_table, parse_dat, DatTable};
+pub use self::dat::{
+    find_contact_force, find_table, parse_contact_forces, parse_dat, ContactForce, DatTable,
+};
 pub use self::deck::{ContactPair, FaceSet, Motion, PlaneStrainDeck};
 pub use self::deck3d::{moment_z, HubRotation, SolidContact, SolidDeck};
 pub use self::gear::{
-    mesh_position, mesh_positions, names, CornerPoint, Fe2dCase, Fe2dModel, Fe2dParams, FePoint,
-    LoadSteps, MeshPosition, PairPosition,
+    mesh_position, mesh_positions, names, CornerPoint, Fe2dCase, Fe2dModel, Fe2dParams,
+    FePairForce, FePoint, LoadSteps, MeshPosition, PairPosition,
 };
 pub use self::gear3d::{
     Fe3dCase, Fe3dModel, Fe3dParams, Fe3dPoint, HelicalMeshPosition, HelicalPairPosition,
