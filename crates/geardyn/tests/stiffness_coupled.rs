@@ -630,6 +630,118 @@ fn load_shares_against_fe() {
     assert_eq!(n, 2);
 }
 
+/// Each tooth pair's share of the load over the mesh cycle against the FE's
+/// contact forces (`geardyn fe-check` writes `pair_forces.csv`: CalculiX's
+/// `*CONTACT PRINT` / `CF`, the contact pressure integrated over each pinion
+/// flank, whose moments about the pinion centre add up to the hub torque).
+/// The FE share of a pair is the torque it carries over the hub torque,
+/// which is the model's share of the load along the line of action (for a
+/// tip corner `lambda F_c` over the total, [`PairLoad::extended`]). Folders
+/// of `docs/validation/coupled/pair_forces`: the seed pair (positions 0-9
+/// and 18-19 of 20, 1.0 mm mesh, as `fe2d`: the double zone and the ends of
+/// the single zone, where the tip corners touch; in between one pair
+/// carries everything), the 20 deg spur pair at 400 and 100 N m (8
+/// positions each, 1.2 mm), and the seed pair's corner positions with the
+/// corners refined (`corner/refined`: 0.1 and 0.05 mm contact size, and the
+/// default mesh). At both load steps: the FE's `T_hi`, and its lower step
+/// (half the hub angle) against the model at half the approach. Issue 10
+/// asks for shares within 0.02. Pairs on the path
+/// are matched by roll distance; the tip corners outside the path by their
+/// summed share (the model has at most one per position).
+#[test]
+fn pair_shares_against_fe_contact_forces() {
+    let seed = GearPair::seed_paper();
+    let spur = spur20();
+    let params = CoupledParams::default();
+    let seed_model = CoupledModel::new(&seed, &section_params(), &params).unwrap();
+    let spur_model = CoupledModel::new(&spur, &section_params(), &params).unwrap();
+    let dir = format!(
+        "{}/../../docs/validation/coupled/pair_forces",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let mut worst = Vec::new();
+    for (name, pair, model) in [
+        ("seed_p00_09", &seed, &seed_model),
+        ("seed_p18_19", &seed, &seed_model),
+        ("spur20", &spur, &spur_model),
+        ("spur20_low_load", &spur, &spur_model),
+        ("corner_p32", &seed, &seed_model),
+        ("corner_p33", &seed, &seed_model),
+        ("corner_p76", &seed, &seed_model),
+        ("corner_p32_c05", &seed, &seed_model),
+        ("corner_p76_c05", &seed, &seed_model),
+        ("corner_p32_unref", &seed, &seed_model),
+        ("corner_p76_unref", &seed, &seed_model),
+    ] {
+        let rb1 = pair.pinion.base_radius;
+        let text = std::fs::read_to_string(format!("{dir}/{name}/pair_forces.csv")).unwrap();
+        let rows: Vec<Vec<&str>> = text
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').collect())
+            .collect();
+        let positions = fe_rows(&format!("coupled/pair_forces/{name}/fe.csv"));
+        let (mut path_max, mut corner_max, mut corners) = (0.0f64, 0.0f64, 0);
+        for ((a, _, t, _, _), step) in positions
+            .into_iter()
+            .flat_map(|p| [(p, "high"), (p, "low")])
+        {
+            let at: Vec<&Vec<&str>> = rows
+                .iter()
+                .filter(|r| (r[1].parse::<f64>().unwrap() - a).abs() < 1e-6)
+                .collect();
+            assert!(!at.is_empty(), "{name} {a}: no pair forces");
+            // Torque columns: 7 at the lower load step, 8 at the higher.
+            let col = if step == "high" { 8 } else { 7 };
+            let total: f64 = at.iter().map(|r| r[col].parse::<f64>().unwrap()).sum();
+            let theta = a.to_radians();
+            let rolls = model.section_rolls(theta);
+            let hi = model.solve_section(&rolls, Some(t / rb1), 0.0).unwrap();
+            let r = if step == "high" {
+                // The contact forces balance the hub torque.
+                assert!((total / t - 1.0).abs() < 2e-3, "{name} {a}: {total} {t}");
+                hi
+            } else {
+                // The FE's lower step turns the pinion hub by half the
+                // angle: half the approach.
+                model
+                    .solve_section(&rolls, None, 0.5 * hi.approach)
+                    .unwrap()
+            };
+            let path: Vec<_> = r.pairs.iter().filter(|p| !p.extended).collect();
+            assert_eq!(path.len(), rolls.len());
+            let mut fe_corner = 0.0;
+            for row in &at {
+                let share = row[col].parse::<f64>().unwrap() / total;
+                if row[4] == "true" {
+                    let s = row[3].parse::<f64>().unwrap() * 1e-3;
+                    let k = rolls.iter().position(|q| (q.1 - s).abs() < 1e-6).unwrap();
+                    let d = path[k].share - share;
+                    println!("{name} {a:8.4} deg {step}: path pair at {:6.2} mm, FE {share:.4}, model {:.4}, {d:+.4}", s * 1e3, path[k].share);
+                    path_max = path_max.max(d.abs());
+                } else {
+                    fe_corner += share;
+                }
+            }
+            let model_corner: f64 = r.pairs.iter().filter(|p| p.extended).map(|p| p.share).sum();
+            if fe_corner > 1e-3 || model_corner > 0.0 {
+                let d = model_corner - fe_corner;
+                println!("{name} {a:8.4} deg {step}: tip corner, FE {fe_corner:.4}, model {model_corner:.4}, {d:+.4}");
+                corner_max = corner_max.max(d.abs());
+                corners += 1;
+            }
+        }
+        println!("{name}: largest difference of the shares, path pairs {path_max:.4}, tip corners {corner_max:.4} ({corners} positions)");
+        worst.push((name, path_max, corner_max));
+    }
+    for (name, path_max, corner_max) in worst {
+        assert!(
+            path_max < 0.02 && corner_max < 0.02,
+            "{name}: {path_max} {corner_max}"
+        );
+    }
+}
+
 /// The coupled model on the second pair against its own FE study
 /// (`docs/validation/coupled/spur20/fe.csv`, 8 positions, 1.2 mm mesh, the
 /// same fe-check pipeline): the errors by zone, measured, as bounds; and
