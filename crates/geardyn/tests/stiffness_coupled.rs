@@ -1705,6 +1705,63 @@ fn body_bending_against_3d_fe() {
     }
 }
 
+/// The default helical model against the 3-D FE refined twice (each mesh
+/// size of the study mesh over 2, 14 layers instead of 7:
+/// `docs/validation/fe3d/convergence`, `b20_p<i>_r2`, about 100k nodes) at
+/// all six positions of the seed pair's mesh cycle, the 3-D target
+/// (3 % mean). Also the 30 deg pair refined once (70 mm, `b30_p3_r1`) and
+/// twice (35 mm, `w3_r2`). The FE's two-step k at its load, no axial
+/// correction. The refined FE is 3.7-4.0 % softer than the study mesh and
+/// still softening (each level's step 0.72 of the one before at positions
+/// 0 and 3), so a converged FE would sit lower still.
+#[test]
+fn helical_model_against_refined_3d_fe() {
+    let params = StiffnessParams {
+        axial_correction: false,
+        ..StiffnessParams::default()
+    };
+    let d = CoupledParams::default();
+    let model_for = |beta: f64, face: f64| {
+        let mut spec = GearPairSpec::seed_paper();
+        spec.helix_angle = beta.to_radians();
+        spec.pinion.face_width = face;
+        spec.gear.face_width = face;
+        let pair = GearPair::new(spec).unwrap();
+        (
+            pair.pinion.base_radius,
+            CoupledModel::new(&pair, &params, &d).unwrap(),
+        )
+    };
+    let error = |rb1: f64, model: &CoupledModel, file: &str| {
+        let rows = fe_rows(file);
+        assert_eq!(rows.len(), 1, "{file}");
+        let (a, np, t, k_fe, _) = rows[0];
+        let k = model
+            .two_step_stiffness(a.to_radians(), t / rb1, false)
+            .unwrap();
+        let e = 100.0 * (k - k_fe) / k_fe;
+        println!("{file}: {a:7.3} deg, {np} pairs, FE {k_fe:.4e}, model {k:.4e}, {e:+.2} %");
+        e
+    };
+    let (rb1, seed) = model_for(20.0, 0.07);
+    let cycle: Vec<f64> = (0..6)
+        .map(|i| error(rb1, &seed, &format!("fe3d/convergence/b20_p{i}_r2/fe.csv")))
+        .collect();
+    let (mean, max) = mean_max(&cycle);
+    println!("beta 20 deg, second refinement level, six positions: mean |e| {mean:.2} %, max |e| {max:.2} %");
+    // The target, 3 % mean. Measured (session 7): -1.78, -1.93,
+    // -3.32, -2.91, -2.21, -1.34 %, mean 2.25 %, max 3.32 %; the model below
+    // the FE at every position (against the study mesh -5.0 to -7.0 %).
+    assert!(mean < 3.0 && max < 3.5, "{cycle:?}");
+    assert!(cycle.iter().all(|&e| e < 0.0), "{cycle:?}");
+    let (rb1, b30) = model_for(30.0, 0.07);
+    let e30 = error(rb1, &b30, "fe3d/convergence/b30_p3_r1/fe.csv");
+    let (rb1, w3) = model_for(30.0, 0.035);
+    let e35 = error(rb1, &w3, "fe3d/convergence/w3_r2/fe.csv");
+    // Measured -2.57 % and -0.77 % (session 6).
+    assert!(e30.abs() < 3.0 && e35.abs() < 1.5, "{e30} {e35}");
+}
+
 /// The slices' coupling along the face width against the 3-D FE of a spur
 /// pair (the seed's transverse section, 70 mm) loaded over part of its
 /// face (`docs/validation/fe3d/spur_check/half_face`: the contact kept on
