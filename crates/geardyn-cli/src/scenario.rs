@@ -155,9 +155,11 @@ pub enum FitToml {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct StiffnessToml {
-    /// `paper` (the seed's uncoupled potential-energy model, the default)
-    /// or `coupled` (tooth pairs coupled through the gear bodies,
-    /// load-dependent contact, load sharing under the scenario's torque).
+    /// `coupled` (tooth pairs coupled through the gear bodies,
+    /// load-dependent contact, load sharing under the scenario's torque; the
+    /// default, checked against FE) or `paper` (the seed's uncoupled
+    /// potential-energy model, which the built-in scenario names to
+    /// reproduce the paper's figures).
     #[serde(default)]
     pub model: StiffnessModel,
     #[serde(default = "yes")]
@@ -204,7 +206,7 @@ fn default_harmonics() -> usize {
 impl Default for StiffnessToml {
     fn default() -> Self {
         StiffnessToml {
-            model: StiffnessModel::Paper,
+            model: StiffnessModel::Coupled,
             axial_correction: true,
             tooth_section: ToothSection::Transverse,
             body_bending: true,
@@ -681,6 +683,23 @@ mod tests {
         assert!(e.contains("teeth") || e.contains("integer"), "{e}");
         let text = BUILTIN_TOML.replace("teeth = 29", "teeth = \"29\"");
         assert!(Scenario::parse(&text, "t").is_err());
+    }
+
+    /// The built-in scenario reproduces the paper with its own model; a
+    /// scenario that leaves `stiffness.model` out (or the whole section)
+    /// gets the coupled model, geardyn's default; a wrong name is an error
+    /// that names both models.
+    #[test]
+    fn stiffness_model_defaults_to_coupled() {
+        assert_eq!(Scenario::builtin().stiffness.model, StiffnessModel::Paper);
+        let text = BUILTIN_TOML.replace("model = \"paper\"", "");
+        assert_ne!(text, BUILTIN_TOML);
+        let t = Scenario::parse(&text, "t").unwrap();
+        assert_eq!(t.stiffness.model, StiffnessModel::Coupled);
+        assert_eq!(StiffnessToml::default().model, StiffnessModel::Coupled);
+        let text = BUILTIN_TOML.replace("model = \"paper\"", "model = \"fe\"");
+        let e = Scenario::parse(&text, "t").unwrap_err().to_string();
+        assert!(e.contains("paper") && e.contains("coupled"), "{e}");
     }
 
     #[test]

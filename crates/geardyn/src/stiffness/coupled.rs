@@ -24,16 +24,23 @@ use crate::geometry::{GearGeometry, GearPair, Material, Which};
 use crate::profile::ToothProfile;
 
 /// Which mesh stiffness model produces K.
+///
+/// The default is [`StiffnessModel::Coupled`], the model checked against
+/// geardyn's finite elements (issue 10's targets: 2-D within 2 % mean and
+/// 4 % max over the mesh cycle, load shares within 0.02, 3-D helical within
+/// 3 % mean; `docs/validation/coupled`). [`StiffnessModel::Paper`] stays
+/// the named option that reproduces the seed paper's figures.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum StiffnessModel {
     /// The seed paper's potential-energy model ([`MeshModel`]): independent
     /// tooth pairs in parallel, Sainsot's foundation per tooth, constant
     /// Hertz contact; load independent.
-    #[default]
     Paper,
     /// [`CoupledModel`]: the tooth pairs coupled through the gear bodies,
-    /// load-dependent contact, load sharing solved under the torque.
+    /// load-dependent contact, load sharing solved under the torque (the
+    /// default).
+    #[default]
     Coupled,
 }
 
