@@ -167,9 +167,11 @@ pub fn parse_contact_forces(text: &str) -> Result<Vec<ContactForce>> {
         if pair != m {
             continue;
         }
-        // The first line after the header that starts with a number.
+        // The first line after the header that starts with a number, within
+        // this block (before the next block's header).
         let numbers = lines[i + 1..]
             .iter()
+            .take_while(|l| !l.starts_with(HEAD))
             .find(|l| {
                 l.split_whitespace()
                     .next()
@@ -239,5 +241,8 @@ mod tests {
         assert_eq!(t[0].rows, vec![(2, [2.0, 0.0, 0.0])]);
         let broken = text.replace("-7.202963E+02", "");
         assert!(parse_contact_forces(&broken).is_err());
+        // A block without its numbers does not borrow the next block's.
+        let cut = " statistics for slave set S0, master set M0 and time  0.1000000E+01\n\n   total surface force (fx,fy,fz) and moment about the origin (mx,my,mz)\n\n statistics for slave set S1, master set M1 and time  0.1000000E+01\n\n    1.0E+00  2.0E+00  0.0E+00  0.0E+00  0.0E+00  3.0E+00\n";
+        assert!(parse_contact_forces(cut).is_err());
     }
 }
