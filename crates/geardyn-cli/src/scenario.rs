@@ -172,9 +172,9 @@ pub struct StiffnessToml {
     /// axial mesh force of a helical pair (on by default).
     #[serde(default = "yes")]
     pub body_bending: bool,
-    /// `coupled` only: the teeth as cantilever plates along the face width
-    /// of a helical pair, coupling the slices of a tooth (on by default;
-    /// needs `tooth_section = "transverse"`).
+    /// `coupled` only: the teeth as cantilever plates along the face width,
+    /// coupling the slices of a tooth (on by default; a helical pair needs
+    /// `tooth_section = "transverse"` with it).
     #[serde(default = "yes")]
     pub tooth_plate: bool,
     #[serde(default = "default_fit")]

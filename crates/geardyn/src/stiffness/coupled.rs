@@ -60,8 +60,10 @@ impl std::fmt::Display for StiffnessModel {
     }
 }
 
-/// Settings of the coupled model.
+/// Settings of the coupled model. A field left out when deserialising
+/// takes its value from [`CoupledParams::default`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct CoupledParams {
     /// Fourier harmonics of the gear-body solution ([`GearBody`]).
     pub body_harmonics: usize,
@@ -73,7 +75,6 @@ pub struct CoupledParams {
     /// The section in which the tooth beams and the local contact of a
     /// helical slice are taken ([`ToothSection`]); no effect on a spur pair
     /// or on [`CoupledModel::solve_section`].
-    #[serde(default)]
     pub tooth_section: ToothSection,
     /// Load-extended contact of the transverse section: the tip corners of
     /// the pairs just outside the path of contact join the load sharing
@@ -81,7 +82,6 @@ pub struct CoupledParams {
     /// default (without it the model is 16-24 % below the 2-D FE at the
     /// ends of the seed pair's single-contact zone, with it within 2.3 %,
     /// `docs/validation/coupled`); off, only the path carries load.
-    #[serde(default = "extended_contact_default")]
     pub extended_contact: bool,
     /// Out-of-plane bending of the gear bodies under the axial components
     /// of the helical mesh forces ([`BodyPlate`]): every loaded slice of a
@@ -92,33 +92,22 @@ pub struct CoupledParams {
     /// on K, its stand-in for the axial force, which the bending models):
     /// K is the stiffness along the transverse line of action, as the 3-D
     /// FE measures it.
-    #[serde(default = "extended_contact_default")]
     pub body_bending: bool,
     /// The plate theory of the bending bodies: [`PlateTheory::Mindlin`]
     /// (shear-deformable, the default: gear bodies are thick plates) or
     /// [`PlateTheory::Kirchhoff`] (thin plates, for comparison).
-    #[serde(default = "mindlin")]
     pub plate_theory: PlateTheory,
     /// The teeth as cantilever plates along the face width
     /// ([`ToothPlate`]): a slice's load also bends the slices of the same
-    /// tooth beside it. Couples the slices of each tooth pair; needs
-    /// [`ToothSection::Transverse`] teeth. On by default (it brings the
+    /// tooth beside it. Couples the slices of each tooth pair; a helical
+    /// pair needs [`ToothSection::Transverse`] teeth. On by default (it brings the
     /// model 0.6-1.2 % nearer the 3-D FE at 20 and 30 deg,
     /// `docs/validation/coupled`). A spur pair's slices loaded alike it
     /// leaves almost unchanged (the free ends' anticlastic bending only);
     /// it matters where their loads differ along the face (a helical
     /// pair's inclined lines, a fault, a partial contact). No effect on
     /// [`CoupledModel::solve_section`].
-    #[serde(default = "extended_contact_default")]
     pub tooth_plate: bool,
-}
-
-fn mindlin() -> PlateTheory {
-    PlateTheory::Mindlin
-}
-
-fn extended_contact_default() -> bool {
-    true
 }
 
 /// The section in which the coupled model takes the tooth beams (bending,
@@ -190,7 +179,8 @@ pub enum ToothSection {
 impl Default for CoupledParams {
     /// 4096 harmonics (doubling them changes the body compliances of the
     /// seed pair by less than 2e-4, `tests`), tolerance 1e-10, 50 iterations,
-    /// the normal section for helical teeth, extended contact on.
+    /// the transverse section for helical teeth, extended contact on, the
+    /// bodies bending as Mindlin plates, the teeth's plates on.
     fn default() -> Self {
         CoupledParams {
             body_harmonics: 4096,
@@ -1686,6 +1676,22 @@ mod tests {
     /// symmetric (Maxwell-Betti), positive definite, and so is its bending
     /// part alone; the bending couples slices that the plane-strain bodies
     /// leave independent.
+    /// Left-out fields take the defaults (one source: `Default`), given
+    /// ones are kept.
+    #[test]
+    fn params_deserialise_with_defaults() {
+        let d: CoupledParams = serde_json::from_str("{}").unwrap();
+        assert_eq!(d, CoupledParams::default());
+        let p: CoupledParams = serde_json::from_str(r#"{"tooth_plate": false}"#).unwrap();
+        assert_eq!(
+            p,
+            CoupledParams {
+                tooth_plate: false,
+                ..CoupledParams::default()
+            }
+        );
+    }
+
     #[test]
     fn helical_compliance_matrix_with_bending_and_tooth_plates_is_symmetric_and_positive() {
         let pair = GearPair::seed_paper();
