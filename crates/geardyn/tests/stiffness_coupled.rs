@@ -675,6 +675,13 @@ fn pair_shares_against_fe_contact_forces() {
     ] {
         let rb1 = pair.pinion.base_radius;
         let text = std::fs::read_to_string(format!("{dir}/{name}/pair_forces.csv")).unwrap();
+        let head: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+        let col = |h: &str| head.iter().position(|c| *c == h).unwrap();
+        let (angle, roll, on_path) = (
+            col("pinion_angle_deg"),
+            col("roll_distance_mm"),
+            col("on_path"),
+        );
         let rows: Vec<Vec<&str>> = text
             .lines()
             .skip(1)
@@ -688,12 +695,15 @@ fn pair_shares_against_fe_contact_forces() {
         {
             let at: Vec<&Vec<&str>> = rows
                 .iter()
-                .filter(|r| (r[1].parse::<f64>().unwrap() - a).abs() < 1e-6)
+                .filter(|r| (r[angle].parse::<f64>().unwrap() - a).abs() < 1e-6)
                 .collect();
             assert!(!at.is_empty(), "{name} {a}: no pair forces");
-            // Torque columns: 7 at the lower load step, 8 at the higher.
-            let col = if step == "high" { 8 } else { 7 };
-            let total: f64 = at.iter().map(|r| r[col].parse::<f64>().unwrap()).sum();
+            let torque = col(if step == "high" {
+                "torque_high_nm"
+            } else {
+                "torque_low_nm"
+            });
+            let total: f64 = at.iter().map(|r| r[torque].parse::<f64>().unwrap()).sum();
             let theta = a.to_radians();
             let rolls = model.section_rolls(theta);
             let hi = model.solve_section(&rolls, Some(t / rb1), 0.0).unwrap();
@@ -712,9 +722,9 @@ fn pair_shares_against_fe_contact_forces() {
             assert_eq!(path.len(), rolls.len());
             let mut fe_corner = 0.0;
             for row in &at {
-                let share = row[col].parse::<f64>().unwrap() / total;
-                if row[4] == "true" {
-                    let s = row[3].parse::<f64>().unwrap() * 1e-3;
+                let share = row[torque].parse::<f64>().unwrap() / total;
+                if row[on_path] == "true" {
+                    let s = row[roll].parse::<f64>().unwrap() * 1e-3;
                     let k = rolls.iter().position(|q| (q.1 - s).abs() < 1e-6).unwrap();
                     let d = path[k].share - share;
                     println!("{name} {a:8.4} deg {step}: path pair at {:6.2} mm, FE {share:.4}, model {:.4}, {d:+.4}", s * 1e3, path[k].share);
@@ -1478,6 +1488,16 @@ fn mean_max(errors: &[f64]) -> (f64, f64) {
     (mean, errors.iter().fold(0.0f64, |m, e| m.max(e.abs())))
 }
 
+/// The seed pair with helix angle `beta_deg` and both face widths `face`
+/// \[m\] (the pairs of the 3-D FE studies, `docs/validation/fe3d`).
+fn seed_with(beta_deg: f64, face: f64) -> GearPair {
+    let mut spec = GearPairSpec::seed_paper();
+    spec.helix_angle = beta_deg.to_radians();
+    spec.pinion.face_width = face;
+    spec.gear.face_width = face;
+    GearPair::new(spec).unwrap()
+}
+
 /// The slices of the transverse section without the bodies' bending: each
 /// slice on its own (the model before the plates).
 fn slices_only() -> CoupledParams {
@@ -1635,11 +1655,7 @@ fn body_bending_against_3d_fe() {
         (30.0, 0.07, "fe3d/beta30/fe.csv"),
         (30.0, 0.035, "fe3d/beta30/narrow_w3/fe.csv"),
     ] {
-        let mut spec = GearPairSpec::seed_paper();
-        spec.helix_angle = beta.to_radians();
-        spec.pinion.face_width = face;
-        spec.gear.face_width = face;
-        let pair = GearPair::new(spec).unwrap();
+        let pair = seed_with(beta, face);
         let rb1 = pair.pinion.base_radius;
         let models: Vec<CoupledModel> = variants
             .iter()
@@ -1722,11 +1738,7 @@ fn helical_model_against_refined_3d_fe() {
     };
     let d = CoupledParams::default();
     let model_for = |beta: f64, face: f64| {
-        let mut spec = GearPairSpec::seed_paper();
-        spec.helix_angle = beta.to_radians();
-        spec.pinion.face_width = face;
-        spec.gear.face_width = face;
-        let pair = GearPair::new(spec).unwrap();
+        let pair = seed_with(beta, face);
         (
             pair.pinion.base_radius,
             CoupledModel::new(&pair, &params, &d).unwrap(),
