@@ -10,7 +10,8 @@ mod faults;
 mod npy;
 mod output;
 mod plot;
-mod scenario;
+
+use geardyn_scenario::scenario;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -19,7 +20,7 @@ use anyhow::Result;
 use clap::{Parser, Subcommand, ValueEnum};
 use geardyn::geometry::Which;
 
-use crate::scenario::{Scenario, ScenarioError};
+use crate::scenario::Scenario;
 
 /// A user error (bad flag value, file exists, ...): exit code 2.
 #[derive(Debug, thiserror::Error)]
@@ -193,15 +194,9 @@ fn run(cli: Cli) -> Result<()> {
         Command::Simulate { speed, out, faults } => {
             let scenario = load()?;
             let faults = faults.faults(&scenario)?;
-            let k = faults::mesh_stiffness(&scenario, &faults)?;
-            let rpm = speed.unwrap_or(scenario.solver.speed_rpm);
-            let label = if faults.is_empty() {
-                "healthy".to_string()
-            } else {
-                format!("{} fault(s)", faults.len())
-            };
-            let traj = commands::simulate::run(&scenario, &k, rpm, out, &label)?;
-            eprintln!("{}\nwrote {}", traj.summary, out.display());
+            let run = geardyn_scenario::run::simulation(&scenario, &faults, *speed)?;
+            commands::simulate::write(&run, out)?;
+            eprintln!("{}\nwrote {}", run.trajectory.summary, out.display());
             Ok(())
         }
         Command::Stiffness { out, faults } => {
@@ -277,14 +272,7 @@ fn run(cli: Cli) -> Result<()> {
 
 /// Is this error the user's input (exit 2) rather than a failure (exit 1)?
 fn is_input_error(e: &anyhow::Error) -> bool {
-    e.chain().any(|c| {
-        c.downcast_ref::<UsageError>().is_some()
-            || c.downcast_ref::<ScenarioError>().is_some()
-            || matches!(
-                c.downcast_ref::<geardyn::Error>(),
-                Some(geardyn::Error::InvalidInput { .. } | geardyn::Error::Geometry(_))
-            )
-    })
+    e.chain().any(|c| c.downcast_ref::<UsageError>().is_some()) || geardyn_scenario::is_input_error(e)
 }
 
 fn main() -> ExitCode {

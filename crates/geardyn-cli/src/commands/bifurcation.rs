@@ -7,11 +7,8 @@ use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 use geardyn::analysis::SweepMode;
 use geardyn::dynamics::{rpm_to_rad_s, GearDynamics};
-use geardyn::stiffness::MeshStiffness;
-use geardyn::studies::{
-    detail_run, speed_bifurcation, speed_bifurcation_up_down, speed_grid, CaseResult, Hooks,
-    SectionClock, StudyParams,
-};
+use geardyn::studies::{detail_run, speed_grid, CaseResult, SectionClock, StudyParams};
+use geardyn_scenario::run::{speed_study, Clock, StudyHooks, StudySettings};
 
 use super::study_out::{interrupt_flag, progress_bar, write_detail, write_study, Leg};
 use crate::faults::FaultFlags;
@@ -62,6 +59,20 @@ pub struct StudyArgs {
 }
 
 impl StudyArgs {
+    /// The settings shared with the Python package.
+    pub fn settings(&self) -> StudySettings {
+        StudySettings {
+            clock: self.clock.map(|c| match c {
+                ClockArg::Mesh => Clock::Mesh,
+                ClockArg::Revolution => Clock::Revolution,
+            }),
+            steps_per_mesh: self.steps_per_mesh,
+            transient_mesh_periods: self.transient_mesh_periods,
+            points: self.points,
+            no_exponent: self.no_exponent,
+        }
+    }
+
     /// The library settings, with the mesh-period clock unless `--clock` says otherwise.
     pub fn params(&self, mode: SweepMode) -> StudyParams {
         self.params_with_clock(mode, SectionClock::MeshPeriod)
@@ -69,22 +80,7 @@ impl StudyArgs {
 
     /// The library settings, with `clock` unless `--clock` says otherwise.
     pub fn params_with_clock(&self, mode: SweepMode, clock: SectionClock) -> StudyParams {
-        let d = StudyParams::default();
-        StudyParams {
-            steps_per_mesh_period: self.steps_per_mesh.unwrap_or(d.steps_per_mesh_period),
-            transient_mesh_periods: self
-                .transient_mesh_periods
-                .unwrap_or(d.transient_mesh_periods),
-            points: self.points.unwrap_or(d.points),
-            clock: match self.clock {
-                Some(ClockArg::Mesh) => SectionClock::MeshPeriod,
-                Some(ClockArg::Revolution) => SectionClock::Revolution,
-                None => clock,
-            },
-            exponent: !self.no_exponent,
-            mode,
-            ..d
-        }
+        self.settings().params_with_clock(mode, clock)
     }
 
     /// Runs `f` on a pool of `threads` workers (or the global pool).
@@ -128,35 +124,16 @@ pub struct BifurcationArgs {
     pub faults: FaultFlags,
 }
 
-/// The model at `rpm` with the scenario's mesh stiffness (by its
-/// `stiffness.model`, see [`crate::faults::mesh_stiffness`]) with `faults`
-/// (healthy when there are none), and that stiffness.
-pub fn scenario_model(
-    scenario: &Scenario,
-    faults: &[geardyn::faults::Fault],
-    rpm: f64,
-) -> Result<(GearDynamics, MeshStiffness)> {
-    let pair = scenario.gear_pair()?;
-    let k = crate::faults::mesh_stiffness(scenario, faults)?;
-    let model = scenario.dynamics_model(&pair, &k, rpm)?;
-    Ok((model, k))
-}
+pub use geardyn_scenario::run::scenario_model;
 
 /// Runs the command.
 pub fn run(scenario: &Scenario, args: &BifurcationArgs) -> Result<()> {
     let speeds = speed_grid(args.from, args.to, args.step)?;
     let faults = args.faults.faults(scenario)?;
-    let (model, _) = scenario_model(scenario, &faults, speeds[0])?;
     let mode = match args.mode {
         ModeArg::Independent => SweepMode::Independent,
         ModeArg::Continuation => SweepMode::Continuation,
     };
-    let clock = if faults.is_empty() {
-        SectionClock::MeshPeriod
-    } else {
-        SectionClock::Revolution
-    };
-    let params = args.study.params_with_clock(mode, clock);
     let legs_n = if mode == SweepMode::Continuation {
         2
     } else {
@@ -164,52 +141,25 @@ pub fn run(scenario: &Scenario, args: &BifurcationArgs) -> Result<()> {
     };
     let bar = progress_bar(speeds.len() * legs_n, "bifurcation");
     let on = |_: &CaseResult| bar.inc(1);
-    let hooks = Hooks {
+    let hooks = StudyHooks {
         on_case: Some(&on),
         cancel: Some(interrupt_flag()),
     };
+    let settings = args.study.settings();
+    let (model, params, legs) = args
+        .study
+        .in_pool(|| speed_study(scenario, &faults, &speeds, mode, &settings, &hooks))??;
+    bar.finish_and_clear();
     let out = &args.out;
-    let interrupted = match mode {
-        SweepMode::Independent => {
-            let s = args
-                .study
-                .in_pool(|| speed_bifurcation(&model, &speeds, &params, hooks))??;
-            bar.finish_and_clear();
-            write_study(
-                out,
-                "speed_rpm",
-                "pinion speed [rpm]",
-                &[Leg {
-                    name: "",
-                    study: &s,
-                }],
-            )?;
-            !s.complete
-        }
-        SweepMode::Continuation => {
-            let ud = args
-                .study
-                .in_pool(|| speed_bifurcation_up_down(&model, &speeds, &params, hooks))??;
-            bar.finish_and_clear();
-            write_study(
-                out,
-                "speed_rpm",
-                "pinion speed [rpm]",
-                &[
-                    Leg {
-                        name: "up",
-                        study: &ud.up,
-                    },
-                    Leg {
-                        name: "down",
-                        study: &ud.down,
-                    },
-                ],
-            )?;
-            !(ud.up.complete && ud.down.complete)
-        }
-    };
-    if interrupted {
+    let view: Vec<Leg> = legs
+        .iter()
+        .map(|l| Leg {
+            name: l.name,
+            study: &l.study,
+        })
+        .collect();
+    write_study(out, "speed_rpm", "pinion speed [rpm]", &view)?;
+    if legs.iter().any(|l| !l.study.complete) {
         anyhow::bail!(Interrupted(out.display().to_string()));
     }
     details(&model, &params, &args.study.detail, out)?;

@@ -300,10 +300,12 @@ pub fn run_stiffness(
         return crate::commands::stiffness::run(scenario, out);
     }
     let pair = scenario.gear_pair()?;
-    let params = scenario.stiffness.params();
-    let model = MeshModel::new(&pair, &params)?;
-    let healthy = model.compute()?.curve;
-    let faulty = geardyn::faults::FaultedMesh::new(&pair, &model, &faults)?.compute()?;
+    let run = geardyn_scenario::run::stiffness(scenario, &faults)?;
+    let healthy = run
+        .healthy
+        .clone()
+        .expect("a run with faults has the healthy stiffness");
+    let faulty = &run;
     let reduction = geardyn::faults::StiffnessReduction::new(&healthy, &faulty.curve)?;
     let mut csv = Csv::new(&[
         "pinion_angle_rad",
@@ -332,16 +334,15 @@ pub fn run_stiffness(
             v
         })
         .collect();
-    let summary = json!({
-        "faults": faults_json,
-        "healthy_mean_n_per_m": healthy.mean(),
-        "faulty_mean_n_per_m": faulty.curve.mean(),
-        "faulty_min_n_per_m": faulty.curve.min(),
-        "max_reduction_pct": reduction.max_percent,
-        "max_reduction_angle_rad": reduction.max_angle,
-        "stiffness_params": params,
-        "quadrature_error_estimate": faulty.quadrature_error,
-    });
+    // The shared summary (the same keys for both models) with the faults
+    // and the reduction.
+    let mut summary = run.summary.clone();
+    summary["fault_list"] = json!(faults_json);
+    summary["faulty_mean_n_per_m"] = json!(faulty.curve.mean());
+    summary["faulty_min_n_per_m"] = json!(faulty.curve.min());
+    summary["max_reduction_pct"] = json!(reduction.max_percent);
+    summary["max_reduction_angle_rad"] = json!(reduction.max_angle);
+    summary["stiffness_params"] = summary["params"].clone();
     write_atomic(
         &out.join("summary.json"),
         serde_json::to_string_pretty(&summary)?.as_bytes(),

@@ -2,60 +2,9 @@
 //! readable table or as JSON.
 
 use anyhow::Result;
-use geardyn::geometry::{GearGeometry, GearPair};
-use serde_json::{json, Value};
+use geardyn::geometry::GearPair;
 
-fn gear_json(g: &GearGeometry, pair: &GearPair) -> Value {
-    let mm = |v: f64| v * 1e3;
-    json!({
-        "teeth": g.teeth,
-        "face_width_mm": mm(g.face_width),
-        "profile_shift": g.profile_shift,
-        "pitch_radius_mm": mm(g.pitch_radius),
-        "base_radius_mm": mm(g.base_radius),
-        "tip_radius_mm": mm(g.tip_radius),
-        "root_radius_mm": mm(g.root_radius),
-        "form_radius_mm": mm(g.form_radius),
-        "sap_radius_mm": mm(g.sap_radius),
-        "eap_radius_mm": mm(g.eap_radius),
-        "bore_radius_mm": mm(g.bore_radius),
-        "pitch_thickness_transverse_mm": mm(g.pitch_thickness),
-        "pitch_thickness_normal_mm": mm(g.pitch_thickness * pair.spec.helix_angle.cos()),
-        "tip_thickness_transverse_mm": mm(g.tip_thickness),
-        "root_half_angle_deg": g.root_half_angle.to_degrees(),
-        "root_above_base_circle": g.root_radius > g.base_radius,
-    })
-}
-
-/// The geometry as the JSON object documented in the README.
-pub fn to_json(pair: &GearPair) -> Value {
-    let c = &pair.contact_ratios;
-    json!({
-        "contact_ratio": {
-            "transverse": c.transverse,
-            "overlap": c.overlap,
-            "total": c.total,
-            "overlap_pinion_width": c.overlap_pinion_width,
-            "total_pinion_width": c.total_pinion_width,
-        },
-        "transverse_module_mm": pair.transverse_module * 1e3,
-        "transverse_pressure_angle_deg": pair.transverse_pressure_angle.to_degrees(),
-        "working_pressure_angle_deg": pair.working_pressure_angle.to_degrees(),
-        "base_helix_angle_deg": pair.base_helix_angle.to_degrees(),
-        "transverse_base_pitch_mm": pair.transverse_base_pitch * 1e3,
-        "normal_base_pitch_mm": pair.normal_base_pitch * 1e3,
-        "center_distance_mm": pair.center_distance * 1e3,
-        "path_of_contact_mm": pair.path_of_contact * 1e3,
-        "common_face_width_mm": pair.common_face_width * 1e3,
-        "rack_tip_radius_normal_mm": pair.rack_tip_radius_normal * 1e3,
-        "rack_tip_radius_max_mm": pair.rack_tip_radius_max * 1e3,
-        "rack_tip_radius_transverse_mm": pair.rack_tip_radius_transverse * 1e3,
-        "gear_ratio": pair.ratio(),
-        "pinion": gear_json(&pair.pinion, pair),
-        "gear": gear_json(&pair.gear, pair),
-        "warnings": pair.warnings,
-    })
-}
+pub use geardyn_scenario::run::geometry_json as to_json;
 
 /// The geometry as a readable table.
 pub fn to_table(pair: &GearPair) -> String {

@@ -6,120 +6,35 @@ use std::path::Path;
 
 use anyhow::Result;
 use geardyn::analysis::{amplitude_spectrum, Window};
-use geardyn::dynamics::{simulate, GearDynamics, Trajectory};
-use geardyn::stiffness::MeshStiffness;
-use serde_json::json;
+use geardyn::dynamics::Trajectory;
+use geardyn_scenario::run::{SimulationRun, SIMULATION_COLUMNS};
 
 use crate::npy::npy_f64_2d;
 use crate::output::{num, write_atomic, Csv};
 use crate::plot::{Figure, Grid, Series};
-use crate::scenario::Scenario;
 
-/// Columns of the time-series files, with units.
-pub const COLUMNS: [&str; 12] = [
-    "time_s",
-    "pinion_angle_rad",
-    "dte_um",
-    "dte_rate_m_per_s",
-    "mesh_force_n",
-    "y1_um",
-    "z1_um",
-    "y2_um",
-    "z2_um",
-    "pinion_accel_y_m_per_s2",
-    "gear_accel_y_m_per_s2",
-    "gear_accel_z_m_per_s2",
-];
-
-/// Runs the model of `scenario` with mesh stiffness `k` at `speed_rpm` and
-/// writes everything to `out`.
-pub fn run(
-    scenario: &Scenario,
-    k: &MeshStiffness,
-    speed_rpm: f64,
-    out: &Path,
-    label: &str,
-) -> Result<Trajectory> {
-    let pair = scenario.gear_pair()?;
-    let model = scenario.dynamics_model(&pair, k, speed_rpm)?;
-    let params = scenario.solver.simulation_params();
-    let traj = simulate(&model, &params)?;
-    let rate = dte_rate(&model, &traj);
-    write(&traj, &rate, out, label)?;
-    Ok(traj)
-}
-
-/// The DTE rate [m/s] of each sample, from the model's projection of the
-/// recorded state (exact, unlike a finite difference of delta).
-pub fn dte_rate(model: &GearDynamics, traj: &Trajectory) -> Vec<f64> {
-    let wn = model.natural_frequency();
-    traj.time
-        .iter()
-        .zip(&traj.states)
-        .map(|(t, q)| model.delta_rate(t * wn, &model.state_from_si(q)))
-        .collect()
-}
-
-/// Writes the files of one trajectory.
-pub fn write(traj: &Trajectory, rate: &[f64], out: &Path, label: &str) -> Result<()> {
+/// Writes the files of one run: `timeseries.csv` and `.npy` (the columns
+/// of [`SIMULATION_COLUMNS`]), `summary.json` and the response plots.
+pub fn write(run: &SimulationRun, out: &Path) -> Result<()> {
+    let traj = &run.trajectory;
     let n = traj.time.len();
-    let mut csv = Csv::new(&COLUMNS);
-    let mut flat = Vec::with_capacity(n * COLUMNS.len());
-    for (i, r) in rate.iter().enumerate() {
-        let s = &traj.states[i];
-        let a = &traj.accelerations[i];
-        let row = [
-            traj.time[i],
-            traj.pinion_angle[i],
-            traj.delta[i] * 1e6,
-            *r,
-            traj.mesh_force[i],
-            s[0] * 1e6,
-            s[1] * 1e6,
-            s[3] * 1e6,
-            s[4] * 1e6,
-            a[0],
-            a[3],
-            a[4],
-        ];
+    let mut csv = Csv::new(&SIMULATION_COLUMNS);
+    let mut flat = Vec::with_capacity(n * SIMULATION_COLUMNS.len());
+    for i in 0..n {
+        let row = run.row(i);
         csv.row(&row.map(num));
         flat.extend_from_slice(&row);
     }
     csv.write(&out.join("timeseries.csv"))?;
     write_atomic(
         &out.join("timeseries.npy"),
-        &npy_f64_2d(n, COLUMNS.len(), &flat),
+        &npy_f64_2d(n, SIMULATION_COLUMNS.len(), &flat),
     )?;
-
-    let s = &traj.summary;
-    let summary = json!({
-        "label": label,
-        "dte_rms_um": s.dte_rms_um,
-        "dte_mean_um": s.dte_mean_um,
-        "dte_std_um": s.dte_std_um,
-        "dte_min_um": s.dte_min_um,
-        "dte_max_um": s.dte_max_um,
-        "mesh_force_min_n": s.mesh_force_min_n,
-        "mesh_force_max_n": s.mesh_force_max_n,
-        "impact_state": s.impact_state,
-        "impact_rule": "from delta against the half backlash b: none (delta > b throughout), single_sided (delta enters [-b, b]), double_sided (delta < -b); the mesh force includes damping and can be negative without back contact",
-        "mesh_frequency_hz": s.mesh_frequency_hz,
-        "natural_frequency_hz": s.natural_frequency_hz,
-        "pinion_speed_rpm": s.pinion_speed_rpm,
-        "sample_rate_hz": traj.sample_rate_hz,
-        "samples": n,
-        "samples_per_mesh_period": traj.samples_per_mesh_period,
-        "samples_per_revolution": traj.samples_per_revolution,
-        "time_step_s": traj.time_step,
-        "transient_revolutions": traj.settling.revolutions,
-        "transient_settled": traj.settling.settled,
-        "columns": COLUMNS,
-    });
     write_atomic(
         &out.join("summary.json"),
-        serde_json::to_string_pretty(&summary)?.as_bytes(),
+        serde_json::to_string_pretty(&run.summary())?.as_bytes(),
     )?;
-    figures(traj, rate, label)?.save(out.join("response"))?;
+    figures(traj, &run.dte_rate, &run.label)?.save(out.join("response"))?;
     Ok(())
 }
 

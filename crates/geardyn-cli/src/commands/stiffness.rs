@@ -1,17 +1,13 @@
 //! `geardyn stiffness`: time-varying mesh stiffness over a pinion revolution
 //! by the potential energy method, beside ISO 6336-1 Method B, with the
-//! errors of the linear and Fourier fits.
+//! errors of the linear and Fourier fits (the run and its summary are
+//! [`geardyn_scenario::run::stiffness`]'s).
 
 use std::f64::consts::TAU;
 use std::path::Path;
 
 use anyhow::Result;
-use geardyn::geometry::GearPair;
-use geardyn::stiffness::{
-    fit_errors, iso6336_stiffness, FitError, Iso6336Load, MeshModel, MeshStiffnessResult,
-    StiffnessParams,
-};
-use serde_json::json;
+use geardyn::stiffness::MeshStiffness;
 
 use crate::output::{num, write_atomic, Csv};
 use crate::plot::{Figure, Series};
@@ -19,8 +15,7 @@ use crate::scenario::Scenario;
 
 /// Contact zones over `[a, b]`: runs of equal pairs-in-contact, as
 /// `(start, end, pairs)` in pinion angle [rad].
-pub fn contact_zones(result: &MeshStiffnessResult, a: f64, b: f64) -> Vec<(f64, f64, u8)> {
-    let c = &result.curve;
+pub fn contact_zones(c: &MeshStiffness, a: f64, b: f64) -> Vec<(f64, f64, u8)> {
     let n = c.len();
     let step = TAU / n as f64;
     let mut zones: Vec<(f64, f64, u8)> = Vec::new();
@@ -57,8 +52,7 @@ fn zone_label(pairs: u8) -> String {
 }
 
 /// A plot of K over `[a, b]` [rad] with the contact zones shaded.
-pub fn stiffness_figure(result: &MeshStiffnessResult, a: f64, b: f64, title: &str) -> Figure {
-    let c = &result.curve;
+pub fn stiffness_figure(c: &MeshStiffness, a: f64, b: f64, title: &str) -> Figure {
     let n = c.len();
     let step = TAU / n as f64;
     let pts: Vec<(f64, f64)> = ((a / step).floor() as i64..=(b / step).ceil() as i64)
@@ -76,38 +70,23 @@ pub fn stiffness_figure(result: &MeshStiffnessResult, a: f64, b: f64, title: &st
         .series(Series::line("K (potential energy)", pts))
         .x_range(a, b);
     let mut labelled = std::collections::HashSet::new();
-    for (x0, x1, p) in contact_zones(result, a, b) {
+    for (x0, x1, p) in contact_zones(c, a, b) {
         let label = labelled.insert(p).then(|| zone_label(p));
         fig = fig.shade_colored(x0, x1, label.as_deref(), zone_color(p));
     }
     fig
 }
 
-fn fit_json(e: &FitError) -> serde_json::Value {
-    json!({ "max_pct": 100.0 * e.max_relative, "mean_pct": 100.0 * e.mean_relative })
-}
-
-/// Runs the command: writes `stiffness.csv`, `summary.json` and the plots to `out`.
+/// Runs the command: writes `stiffness.csv`, `summary.json` (the keys of
+/// [`geardyn_scenario::run::stiffness`], the same for both models) and the
+/// plots to `out`.
 pub fn run(scenario: &Scenario, out: &Path) -> Result<()> {
     if scenario.stiffness.model == geardyn::stiffness::StiffnessModel::Coupled {
         return crate::commands::stiffness_coupled::run(scenario, &[], out);
     }
     let pair = scenario.gear_pair()?;
-    let params = scenario.stiffness.params();
-    let model = MeshModel::new(&pair, &params)?;
-    let result = model.compute()?;
-    write_outputs(scenario, &pair, &params, &model, &result, out)
-}
-
-fn write_outputs(
-    scenario: &Scenario,
-    pair: &GearPair,
-    params: &StiffnessParams,
-    model: &MeshModel,
-    result: &MeshStiffnessResult,
-    out: &Path,
-) -> Result<()> {
-    let c = &result.curve;
+    let run = geardyn_scenario::run::stiffness(scenario, &[])?;
+    let c = &run.curve;
     let mut csv = Csv::new(&["pinion_angle_rad", "stiffness_n_per_m", "pairs_in_contact"]);
     for i in 0..c.len() {
         csv.row(&[
@@ -117,69 +96,26 @@ fn write_outputs(
         ]);
     }
     csv.write(&out.join("stiffness.csv"))?;
-
-    let (t1, _) = scenario.torques(pair);
-    let iso = iso6336_stiffness(
-        pair,
-        &Iso6336Load {
-            pinion_torque: Some(t1),
-            ..Iso6336Load::default()
-        },
-    )?;
-    let fits = fit_errors(model, c, scenario.stiffness.fourier_mesh_harmonics)?;
-    let summary = json!({
-        "model": "paper (potential energy, uncoupled teeth, constant Hertz stiffness)",
-        "mean_n_per_m": c.mean(),
-        "min_n_per_m": c.min(),
-        "max_n_per_m": c.max(),
-        "samples_per_revolution": c.len(),
-        "pairs_in_contact_min": c.pairs_in_contact.iter().min(),
-        "pairs_in_contact_max": c.pairs_in_contact.iter().max(),
-        "quadrature_error_estimate": result.quadrature_error,
-        "params": params,
-        "iso6336": {
-            "c_prime_th": iso.c_prime_th,
-            "c_prime": iso.c_prime,
-            "c_gamma_alpha": iso.c_gamma_alpha,
-            "c_gamma_beta": iso.c_gamma_beta,
-            "units": "N/(mm um)",
-            "c_gamma_alpha_n_per_m": iso.c_gamma_alpha_n_per_m,
-            "c_gamma_beta_n_per_m": iso.c_gamma_beta_n_per_m,
-            "ratio_mean_to_c_gamma_alpha": c.mean() / iso.c_gamma_alpha_n_per_m,
-        },
-        "fit": {
-            "mesh_harmonics": fits.mesh_harmonics,
-            "linear": { "at_samples": fit_json(&fits.linear_at_samples), "between_samples": fit_json(&fits.linear_between) },
-            "fourier": { "at_samples": fit_json(&fits.fourier_at_samples), "between_samples": fit_json(&fits.fourier_between) },
-        },
-    });
     write_atomic(
         &out.join("summary.json"),
-        serde_json::to_string_pretty(&summary)?.as_bytes(),
+        serde_json::to_string_pretty(&run.summary)?.as_bytes(),
     )?;
 
     let mesh = TAU / pair.pinion.teeth as f64;
-    stiffness_figure(
-        result,
-        0.0,
-        2.0 * mesh,
-        "Mesh stiffness over two mesh periods",
-    )
-    .save(out.join("stiffness_mesh_periods"))?;
-    stiffness_figure(
-        result,
-        0.0,
-        TAU,
-        "Mesh stiffness over one pinion revolution",
-    )
-    .save(out.join("stiffness_revolution"))?;
+    stiffness_figure(c, 0.0, 2.0 * mesh, "Mesh stiffness over two mesh periods")
+        .save(out.join("stiffness_mesh_periods"))?;
+    stiffness_figure(c, 0.0, TAU, "Mesh stiffness over one pinion revolution")
+        .save(out.join("stiffness_revolution"))?;
+    let iso = run.summary["iso6336"]["c_gamma_alpha_n_per_m"]
+        .as_f64()
+        .unwrap_or(f64::NAN);
     eprintln!(
         "K: mean {:.4e}, min {:.4e}, max {:.4e} N/m; ISO 6336 c_gamma_alpha {:.4e} N/m (ratio {:.3}); wrote {}",
         c.mean(),
         c.min(),
         c.max(),
-        iso.c_gamma_alpha_n_per_m,
-        c.mean() / iso.c_gamma_alpha_n_per_m,
+        iso,
+        c.mean() / iso,
         out.display()
     );
     Ok(())

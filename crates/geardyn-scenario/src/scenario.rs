@@ -1,6 +1,6 @@
-#![cfg_attr(not(test), allow(dead_code))] // the dynamics commands use the conversions
 //! Scenario files: the TOML a user writes, with field units in the key names,
-//! converted to the library's SI types at this edge.
+//! converted to the library's SI types at this edge (the CLI's `--config`
+//! file and the Python package's `Scenario` are both this type).
 //!
 //! Unknown keys are errors (a misspelt key must not silently fall back to a
 //! default), and so are values of the wrong type; the TOML parser's message
