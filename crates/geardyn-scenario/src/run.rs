@@ -645,3 +645,64 @@ pub fn geometry_json(pair: &GearPair) -> Value {
         "warnings": pair.warnings,
     })
 }
+
+/// The condition indicators of one vibration signal (simulated or
+/// measured): the seed paper's five of the signal itself, and the gear
+/// metrics of its time-synchronous average over the shaft revolutions.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct SignalIndicators {
+    /// Kurtosis, RMS, shape, crest and impulse factors of the signal.
+    pub paper: geardyn::indicators::PaperIndicators,
+    /// FM0, FM4, M6A, M8A, energy ratio and sideband level factor of the TSA.
+    pub tsa_metrics: geardyn::indicators::GearMetrics,
+    /// NA4 after each revolution record (the last is the run's value).
+    pub na4: Vec<f64>,
+    /// NB4 after each revolution record.
+    pub nb4: Vec<f64>,
+    /// The TSA: one revolution at `points_per_revolution` angles `2 pi j / N`.
+    pub tsa: Vec<f64>,
+    /// Revolutions averaged.
+    pub revolutions: usize,
+}
+
+/// The indicators of `signal` at shaft positions `position` for a gear of
+/// `teeth` teeth, the TSA resampled onto `points_per_revolution` points per
+/// revolution (cubic Hermite), as the severity studies compute them
+/// (`geardyn::severity`): the same functions, so a simulated signal gives
+/// the studies' numbers.
+pub fn signal_indicators(
+    signal: &[f64],
+    position: geardyn::indicators::ShaftPosition<'_>,
+    teeth: usize,
+    points_per_revolution: usize,
+) -> Result<SignalIndicators> {
+    use geardyn::indicators::{
+        na4_series, nb4_series, GearMetrics, MeshConfig, PaperIndicators, RevolutionRecords,
+        TsaConfig,
+    };
+    if let Some(i) = signal.iter().position(|v| !v.is_finite()) {
+        return Err(ScenarioError(format!(
+            "invalid signal[{i}] = {}: every sample must be finite",
+            signal[i]
+        ))
+        .into());
+    }
+    if teeth == 0 {
+        return Err(ScenarioError("invalid teeth = 0: must be at least 1".into()).into());
+    }
+    let cfg = TsaConfig {
+        points_per_revolution,
+        ..TsaConfig::default()
+    };
+    let records = RevolutionRecords::from_signal(signal, position, cfg)?;
+    let mesh = MeshConfig::new(teeth);
+    let average = records.average();
+    Ok(SignalIndicators {
+        paper: PaperIndicators::compute(signal)?,
+        tsa_metrics: GearMetrics::compute(&average.values, &mesh)?,
+        na4: na4_series(&records.records, &mesh)?,
+        nb4: nb4_series(&records.records, &mesh)?,
+        revolutions: average.revolutions,
+        tsa: average.values,
+    })
+}

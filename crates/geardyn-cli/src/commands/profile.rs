@@ -348,7 +348,13 @@ pub fn run(pair: &GearPair, args: &ProfileArgs) -> Result<()> {
                     let a = -2.0 * PI * k as f64 / t.teeth as f64;
                     let (s, c) = a.sin_cos();
                     for p in &pts {
-                        let (x, y) = (p.x * c - p.y * s, p.x * s + p.y * c);
+                        // Tooth 0 as computed (rotating by zero would
+                        // turn a -0.0 into 0.0).
+                        let (x, y) = if k == 0 {
+                            (p.x, p.y)
+                        } else {
+                            (p.x * c - p.y * s, p.x * s + p.y * c)
+                        };
                         csv.row(&[
                             k.to_string(),
                             num(x * 1e3),

@@ -68,7 +68,9 @@ pub struct Leg<'a> {
 /// (`speed_rpm`).
 pub fn write_study(out: &Path, param: &str, param_label: &str, legs: &[Leg<'_>]) -> Result<()> {
     let mut sec = Csv::new(&["leg", param, "point", "delta_um", "delta_rate_mm_s"]);
-    let mut tab = Csv::new(&[
+    // A speed study's parameter is the speed: one column, not two.
+    let speed_col = param != "speed_rpm";
+    let mut header = vec![
         "leg",
         param,
         "speed_rpm",
@@ -83,7 +85,11 @@ pub fn write_study(out: &Path, param: &str, param_label: &str, legs: &[Leg<'_>])
         "delta_max_um",
         "impact_state",
         "failure",
-    ]);
+    ];
+    if !speed_col {
+        header.remove(2);
+    }
+    let mut tab = Csv::new(&header);
     let mut rows = Vec::new();
     for leg in legs {
         for c in &leg.study.cases {
@@ -97,7 +103,7 @@ pub fn write_study(out: &Path, param: &str, param_label: &str, legs: &[Leg<'_>])
                 ]);
             }
             let e = c.exponent;
-            tab.row(&[
+            let mut row = vec![
                 leg.name.to_string(),
                 num(c.parameter),
                 num(c.speed_rpm),
@@ -112,7 +118,11 @@ pub fn write_study(out: &Path, param: &str, param_label: &str, legs: &[Leg<'_>])
                 num(c.delta_max_m * 1e6),
                 impact_name(c.impact_state).to_string(),
                 c.failure.clone().unwrap_or_default().replace(',', ";"),
-            ]);
+            ];
+            if !speed_col {
+                row.remove(2);
+            }
+            tab.row(&row);
             rows.push(json!({
                 "leg": leg.name,
                 param: c.parameter,

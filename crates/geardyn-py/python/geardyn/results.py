@@ -1,0 +1,332 @@
+"""Result types: numpy arrays with units in their names, the run's summary
+as a dict (the keys of the CLI's ``summary.json``), and ``to_pandas()``.
+
+pandas is optional: ``to_pandas()`` imports it when called and raises an
+:class:`ImportError` that says how to install it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any, Dict, List, Optional
+
+import numpy as np
+import numpy.typing as npt
+
+if TYPE_CHECKING:  # pragma: no cover
+    import pandas
+
+__all__ = [
+    "Profile",
+    "StiffnessResult",
+    "SimulationResult",
+    "StudyLeg",
+    "BifurcationResult",
+    "SignalIndicators",
+]
+
+FloatArray = npt.NDArray[np.float64]
+
+
+def _pandas() -> Any:
+    try:
+        import pandas
+    except ImportError as e:  # pragma: no cover - depends on the environment
+        raise ImportError(
+            "to_pandas() needs pandas: pip install pandas (geardyn itself does not need it)"
+        ) from e
+    return pandas
+
+
+@dataclass(frozen=True)
+class Profile:
+    """The exact transverse profile of one tooth (``shape="tooth"``: points
+    with arc length and segment, right flank ``x > 0``, ``y`` along the tooth
+    centre line from the gear centre) or of the whole gear (``shape="gear"``)."""
+
+    x_mm: FloatArray
+    y_mm: FloatArray
+    arc_length_mm: Optional[FloatArray]
+    segment: Optional[List[str]]
+
+    def to_pandas(self) -> "pandas.DataFrame":
+        cols: Dict[str, Any] = {"x_mm": self.x_mm, "y_mm": self.y_mm}
+        if self.arc_length_mm is not None:
+            cols["arc_length_mm"] = self.arc_length_mm
+        if self.segment is not None:
+            cols["segment"] = self.segment
+        return _pandas().DataFrame(cols)
+
+
+@dataclass(frozen=True)
+class StiffnessResult:
+    """The mesh stiffness over one pinion revolution.
+
+    Attributes
+    ----------
+    angle_rad
+        Pinion angle of each sample (uniform over one revolution, from 0).
+    stiffness_n_per_m
+        The mesh stiffness the dynamics uses [N/m]: the paper model's K, or
+        the coupled model's secant stiffness under the scenario's torque.
+    pairs_in_contact
+        Tooth pairs in contact at each sample.
+    largest_share
+        The largest load share of one tooth pair at each sample.
+    paper_n_per_m
+        The paper model's K with the same faults [N/m].
+    healthy_n_per_m
+        The same model's K without the faults (``None`` without faults).
+    tangent_n_per_m, loaded_ste_um
+        Coupled model only: the tangent stiffness [N/m] and the loaded static
+        transmission error [um] (``None`` for the paper model).
+    summary
+        The keys of ``geardyn stiffness``'s ``summary.json`` (the same for
+        both models): ``model``, ``mean_n_per_m``, ``min_n_per_m``,
+        ``max_n_per_m``, ``iso6336``, ``fit``, ``coupled``, ...
+    """
+
+    angle_rad: FloatArray
+    stiffness_n_per_m: FloatArray
+    pairs_in_contact: npt.NDArray[np.uint8]
+    largest_share: FloatArray
+    paper_n_per_m: FloatArray
+    healthy_n_per_m: Optional[FloatArray]
+    tangent_n_per_m: Optional[FloatArray]
+    loaded_ste_um: Optional[FloatArray]
+    summary: Dict[str, Any]
+
+    @property
+    def model(self) -> str:
+        """``"paper"`` or ``"coupled"``."""
+        return str(self.summary["model"])
+
+    @property
+    def mean_n_per_m(self) -> float:
+        """Mean of :attr:`stiffness_n_per_m` [N/m]."""
+        return float(self.summary["mean_n_per_m"])
+
+    @property
+    def iso6336(self) -> Dict[str, Any]:
+        """ISO 6336-1 Method B at the scenario's pinion torque (c', c_gamma)."""
+        return dict(self.summary["iso6336"])
+
+    def to_pandas(self) -> "pandas.DataFrame":
+        """One row per sample; optional columns only where present."""
+        cols: Dict[str, Any] = {
+            "pinion_angle_rad": self.angle_rad,
+            "stiffness_n_per_m": self.stiffness_n_per_m,
+            "pairs_in_contact": self.pairs_in_contact,
+            "largest_share": self.largest_share,
+            "paper_n_per_m": self.paper_n_per_m,
+        }
+        for name in ("healthy_n_per_m", "tangent_n_per_m", "loaded_ste_um"):
+            v = getattr(self, name)
+            if v is not None:
+                cols[name] = v
+        return _pandas().DataFrame(cols)
+
+
+@dataclass(frozen=True)
+class SimulationResult:
+    """The dynamic response at one speed after the transient.
+
+    Attributes
+    ----------
+    table
+        ``samples x 12`` array, the columns of ``geardyn simulate``'s
+        ``timeseries.csv`` (:attr:`columns`, units in the names).
+    columns
+        The column names of :attr:`table`.
+    states
+        ``samples x 12`` SI state ``[y1, z1, theta1, y2, z2, theta2]`` and
+        their rates (m, rad, m/s, rad/s).
+    accelerations
+        ``samples x 6`` SI accelerations of the six coordinates.
+    summary
+        The keys of ``geardyn simulate``'s ``summary.json``.
+    """
+
+    table: FloatArray
+    columns: List[str]
+    states: FloatArray
+    accelerations: FloatArray
+    summary: Dict[str, Any]
+
+    def column(self, name: str) -> FloatArray:
+        """One column of :attr:`table` by name (``"dte_um"``, ``"mesh_force_n"``, ...)."""
+        try:
+            i = self.columns.index(name)
+        except ValueError:
+            from .errors import InputError
+
+            raise InputError(f"no column {name!r}; columns: {self.columns}") from None
+        return self.table[:, i]
+
+    @property
+    def time_s(self) -> FloatArray:
+        """Time of each sample [s]."""
+        return self.column("time_s")
+
+    @property
+    def dte_um(self) -> FloatArray:
+        """Dynamic transmission error delta [um]."""
+        return self.column("dte_um")
+
+    @property
+    def mesh_force_n(self) -> FloatArray:
+        """Mesh force along the line of action [N] (damping included)."""
+        return self.column("mesh_force_n")
+
+    @property
+    def pinion_angle_rad(self) -> FloatArray:
+        """Pinion angle, unwrapped [rad]."""
+        return self.column("pinion_angle_rad")
+
+    def to_pandas(self) -> "pandas.DataFrame":
+        """The time-series table, one row per sample."""
+        return _pandas().DataFrame(self.table, columns=self.columns)
+
+
+@dataclass(frozen=True)
+class StudyLeg:
+    """One leg of a bifurcation or evolution study: one entry per case (a
+    speed or parameter value), the columns of ``cases.csv``, and the section
+    points of every case (the columns of ``section.csv``).
+
+    ``lambda_*`` are NaN where no exponent was computed; ``failure`` holds
+    the error of a case that failed (its label is ``failed``).
+    """
+
+    leg: str
+    complete: bool
+    parameter: FloatArray
+    speed_rpm: FloatArray
+    period_s: FloatArray
+    label: List[str]
+    clusters: npt.NDArray[np.uint64]
+    reason: List[str]
+    lambda_per_s: FloatArray
+    lambda_std_error_per_s: FloatArray
+    lambda_per_period: FloatArray
+    mesh_force_min_n: FloatArray
+    mesh_force_max_n: FloatArray
+    delta_min_um: FloatArray
+    delta_max_um: FloatArray
+    impact_state: List[str]
+    steps_per_mesh_period: npt.NDArray[np.uint64]
+    failure: List[Optional[str]]
+    section_case: npt.NDArray[np.uint64]
+    section_point: npt.NDArray[np.uint64]
+    section_delta_um: FloatArray
+    section_delta_rate_mm_s: FloatArray
+    settings: Dict[str, Any]
+    parameter_label: str = "speed_rpm"
+
+    _CASE_COLUMNS = (
+        "parameter",
+        "speed_rpm",
+        "label",
+        "clusters",
+        "lambda_per_s",
+        "lambda_std_error_per_s",
+        "lambda_per_period",
+        "mesh_force_min_n",
+        "mesh_force_max_n",
+        "delta_min_um",
+        "delta_max_um",
+        "impact_state",
+        "failure",
+    )
+
+    def __len__(self) -> int:
+        return len(self.parameter)
+
+    def section(self, case: int) -> FloatArray:
+        """The section points of case ``case`` as an ``n x 2`` array (delta [um], its rate [mm/s])."""
+        m = self.section_case == case
+        return np.column_stack([self.section_delta_um[m], self.section_delta_rate_mm_s[m]])
+
+    def to_pandas(self) -> "pandas.DataFrame":
+        """One row per case (the columns of ``cases.csv``)."""
+        pd = _pandas()
+        df = pd.DataFrame({c: getattr(self, c) for c in self._CASE_COLUMNS})
+        df.insert(0, "leg", self.leg)
+        return df
+
+    def section_to_pandas(self) -> "pandas.DataFrame":
+        """One row per section point (the columns of ``section.csv``)."""
+        pd = _pandas()
+        return pd.DataFrame(
+            {
+                "leg": self.leg,
+                "parameter": self.parameter[self.section_case.astype(np.intp)],
+                "point": self.section_point,
+                "delta_um": self.section_delta_um,
+                "delta_rate_mm_s": self.section_delta_rate_mm_s,
+            }
+        )
+
+
+@dataclass(frozen=True)
+class BifurcationResult:
+    """A speed bifurcation: one leg for independent runs, ``up`` and
+    ``down`` for continuation."""
+
+    legs: List[StudyLeg] = field(default_factory=list)
+
+    def __getitem__(self, name: str) -> StudyLeg:
+        for leg in self.legs:
+            if leg.leg == name:
+                return leg
+        raise KeyError(f"no leg {name!r}; legs: {[l.leg for l in self.legs]}")
+
+    @property
+    def complete(self) -> bool:
+        """Whether every case of every leg ran (False after an interruption)."""
+        return all(l.complete for l in self.legs)
+
+    def to_pandas(self) -> "pandas.DataFrame":
+        """The cases of every leg, one row each (the rows of ``cases.csv``)."""
+        pd = _pandas()
+        return pd.concat([l.to_pandas() for l in self.legs], ignore_index=True)
+
+
+@dataclass(frozen=True)
+class SignalIndicators:
+    """Condition indicators of one signal.
+
+    Attributes
+    ----------
+    paper
+        The seed paper's five of the signal itself: ``kurtosis``, ``rms``,
+        ``shape_factor``, ``crest_factor``, ``impulse_factor``.
+    tsa_metrics
+        FM0, FM4, M6A, M8A, energy ratio and sideband level factor of the
+        time-synchronous average.
+    na4, nb4
+        NA4 and NB4 over the run of revolution records (the last record's).
+    tsa
+        The time-synchronous average (one revolution).
+    na4_series, nb4_series
+        NA4 and NB4 after each revolution record.
+    revolutions
+        Revolutions averaged.
+    """
+
+    paper: Dict[str, float]
+    tsa_metrics: Dict[str, float]
+    na4: Optional[float]
+    nb4: Optional[float]
+    tsa: FloatArray
+    na4_series: FloatArray
+    nb4_series: FloatArray
+    revolutions: int
+
+    def as_dict(self) -> Dict[str, Any]:
+        """Every scalar indicator in one flat dict."""
+        out: Dict[str, Any] = dict(self.paper)
+        out.update(self.tsa_metrics)
+        out["na4"] = self.na4
+        out["nb4"] = self.nb4
+        return out
