@@ -183,7 +183,7 @@ def _progress_callback(progress: Progress, what: str) -> Optional[Callable[[int,
 
         return update
     if callable(progress):
-        return progress  # type: ignore[no-any-return]
+        return progress
     raise InputError(
         f"progress = {progress!r}: must be a callable(done, total), a tqdm bar, True or None"
     )

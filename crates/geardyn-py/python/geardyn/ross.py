@@ -800,6 +800,9 @@ def multi_rotor(
         rotors, nodes = (r1, r2), (int(pinion_node), int(gear_node))
     else:
         rotors, nodes = (r2, r1), (int(gear_node), int(pinion_node))
+    if zeta != 0.0:
+        # ROSS >= 3.1; not passed when zero, so that ROSS 3.0 works without it.
+        multi_rotor_kwargs["mesh_damping_ratio"] = zeta
     with warnings.catch_warnings():
         # Mesh warns when the widths differ; the gears get none here.
         warnings.filterwarnings("ignore", message="Gear widths must match")
@@ -809,7 +812,6 @@ def multi_rotor(
             coupled_nodes=nodes,
             gear_mesh_stiffness=k,
             update_mesh_stiffness=curve is not None,
-            mesh_damping_ratio=zeta,
             **multi_rotor_kwargs,
         )
     if curve is not None:

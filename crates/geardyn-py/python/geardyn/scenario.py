@@ -149,7 +149,7 @@ class Scenario:
     def __iter__(self) -> Iterator[str]:
         return iter(self.fields())
 
-    def replace(self, changes: Optional[Mapping[str, Any]] = None, **fields: Any) -> "Scenario":
+    def replace(self, changes: Optional[Mapping[str, Any]] = None, /, **fields: Any) -> "Scenario":
         """A copy with fields set, checked as a whole scenario.
 
         Fields are named by dotted path, as a mapping or as keyword

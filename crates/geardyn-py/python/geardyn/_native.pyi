@@ -1,0 +1,66 @@
+# Type stubs of the extension module geardyn._native (crates/geardyn-py/src).
+# Users import the package geardyn, whose functions wrap these.
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
+
+import numpy as np
+import numpy.typing as npt
+
+def version() -> str: ...
+def _panic_inside_guard(detach: bool) -> None: ...
+
+class Scenario:
+    @staticmethod
+    def builtin() -> Scenario: ...
+    @staticmethod
+    def builtin_toml() -> str: ...
+    @staticmethod
+    def parse(text: str, origin: str) -> Scenario: ...
+    def to_toml(self) -> str: ...
+    def field(self, path: str) -> Any: ...
+    def field_paths(self) -> List[str]: ...
+    def with_fields(self, changes: Sequence[Tuple[str, Any]]) -> Scenario: ...
+    def fault_tables(self) -> List[str]: ...
+    def __eq__(self, other: object) -> bool: ...
+
+def check_fault(table: str) -> str: ...
+def geometry(scenario: Scenario) -> str: ...
+def profile(scenario: Scenario, gear: str, shape: str, points: int) -> Dict[str, Any]: ...
+def stiffness(scenario: Scenario, faults: List[str]) -> Dict[str, Any]: ...
+def simulate(scenario: Scenario, speed_rpm: Optional[float], faults: List[str]) -> Dict[str, Any]: ...
+def speed_grid(from_: float, to: float, step: float) -> npt.NDArray[np.float64]: ...
+def bifurcation(
+    scenario: Scenario,
+    speeds: npt.NDArray[np.float64],
+    mode: str,
+    faults: List[str],
+    clock: Optional[str],
+    steps_per_mesh: Optional[int],
+    transient_mesh_periods: Optional[int],
+    points: Optional[int],
+    exponent: bool,
+    threads: Optional[int],
+    progress: Optional[Callable[[int, int], Any]],
+) -> List[Dict[str, Any]]: ...
+def evolve(
+    scenario: Scenario,
+    param: str,
+    values: npt.NDArray[np.float64],
+    speed_rpm: float,
+    mode: str,
+    faults: List[str],
+    clock: Optional[str],
+    steps_per_mesh: Optional[int],
+    transient_mesh_periods: Optional[int],
+    points: Optional[int],
+    exponent: bool,
+    threads: Optional[int],
+    progress: Optional[Callable[[int, int], Any]],
+) -> Dict[str, Any]: ...
+def indicators(
+    signal: npt.NDArray[np.float64],
+    teeth: int,
+    points_per_revolution: int,
+    sample_rate_hz: Optional[float] = None,
+    speed_rpm: Optional[float] = None,
+    angle_rad: Optional[npt.NDArray[np.float64]] = None,
+) -> Dict[str, Any]: ...
