@@ -43,7 +43,18 @@ def main() -> None:
         for i in range(args.repeats):
             t0 = time.perf_counter()
             subprocess.run(
-                [args.cli, "bifurcation", "--from", "1000", "--to", "10000", "--step", "10", "--out", os.path.join(tmp, f"b{i}")],
+                [
+                    args.cli,
+                    "bifurcation",
+                    "--from",
+                    "1000",
+                    "--to",
+                    "10000",
+                    "--step",
+                    "10",
+                    "--out",
+                    os.path.join(tmp, f"b{i}"),
+                ],
                 check=True,
                 capture_output=True,
             )
@@ -57,7 +68,9 @@ def main() -> None:
     print(f"901-speed bifurcation, {os.cpu_count()} cores, {args.repeats} runs each, alternated")
     print(f"  CLI    median {c:.3f} s  (runs {', '.join(f'{t:.3f}' for t in cli_t)})")
     print(f"  Python median {p:.3f} s  (runs {', '.join(f'{t:.3f}' for t in py_t)})")
-    print(f"  Python / CLI = {p / c:.3f} by medians, {pmin / cmin:.3f} by fastest runs (target <= 1.05)")
+    print(
+        f"  Python / CLI = {p / c:.3f} by medians, {pmin / cmin:.3f} by fastest runs (target <= 1.05)"
+    )
 
     s = geardyn.Scenario.builtin().replace(**{"solver.record_revolutions": 200})
     t0 = time.perf_counter()
@@ -68,8 +81,12 @@ def main() -> None:
     for _ in range(10):
         np.array(r.table, copy=True)
     copy = (time.perf_counter() - t0) / 10
-    print(f"simulation with {r.table.shape[0]} samples x 12: {total:.3f} s in all; numpy copy of the table {copy * 1e3:.2f} ms ({copy / n * 1e9:.2f} ns an element)")
-    print(f"  table dtype {r.table.dtype}, C-contiguous {r.table.flags['C_CONTIGUOUS']}, owned by one buffer: {r.table.base is not None or r.table.flags['OWNDATA']}")
+    print(
+        f"simulation with {r.table.shape[0]} samples x 12: {total:.3f} s in all; numpy copy of the table {copy * 1e3:.2f} ms ({copy / n * 1e9:.2f} ns an element)"
+    )
+    print(
+        f"  table dtype {r.table.dtype}, C-contiguous {r.table.flags['C_CONTIGUOUS']}, owned by one buffer: {r.table.base is not None or r.table.flags['OWNDATA']}"
+    )
 
 
 if __name__ == "__main__":

@@ -22,7 +22,14 @@ b = geardyn.bifurcation(geardyn.Scenario.builtin(), speeds, mode="continuation",
 
 fig, (a, l) = plt.subplots(2, 1, figsize=(9, 7), sharex=True)
 for leg, color in ((b["up"], "tab:blue"), (b["down"], "tab:red")):
-    a.plot(leg.parameter[leg.section_case.astype(int)], leg.section_delta_um, ".", ms=1, color=color, label=f"sweep {leg.leg}")
+    a.plot(
+        leg.parameter[leg.section_case.astype(int)],
+        leg.section_delta_um,
+        ".",
+        ms=1,
+        color=color,
+        label=f"sweep {leg.leg}",
+    )
     l.plot(leg.parameter, leg.lambda_per_period, color=color, lw=0.8, label=f"sweep {leg.leg}")
 a.set_ylabel("delta at the section [um]")
 a.set_title("Bifurcation diagram (Poincare section once per mesh period)")

@@ -22,18 +22,29 @@ fs, rpm, teeth = 20_000.0, 1500.0, 29
 t = np.arange(int(4.0 * fs)) / fs
 shaft = 2 * np.pi * rpm / 60 * t
 rng = np.random.default_rng(7)
-healthy = np.sin(teeth * shaft) + 0.4 * np.sin(2 * teeth * shaft + 0.3) + 0.2 * rng.standard_normal(t.size)
-impulse = np.exp(-((np.mod(shaft, 2 * np.pi) - 1.0) / 0.03) ** 2)
+healthy = (
+    np.sin(teeth * shaft)
+    + 0.4 * np.sin(2 * teeth * shaft + 0.3)
+    + 0.2 * rng.standard_normal(t.size)
+)
+impulse = np.exp(-(((np.mod(shaft, 2 * np.pi) - 1.0) / 0.03) ** 2))
 
 rows = []
 for amp in (0.0, 0.25, 0.5, 1.0):
     r = geardyn.indicators(healthy + amp * impulse, teeth=teeth, sample_rate_hz=fs, speed_rpm=rpm)
     rows.append((amp, r))
-    print(f"impulse {amp:4.2f}: kurtosis {r.paper['kurtosis']:.3f}, FM4 {r.tsa_metrics['fm4']:.3f}, NA4 {r.na4:.3f}")
+    print(
+        f"impulse {amp:4.2f}: kurtosis {r.paper['kurtosis']:.3f}, FM4 {r.tsa_metrics['fm4']:.3f}, NA4 {r.na4:.3f}"
+    )
 
 fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4))
 for amp, r in rows:
-    a.plot(np.degrees(np.linspace(0, 2 * np.pi, len(r.tsa), endpoint=False)), r.tsa, lw=0.7, label=f"impulse {amp}")
+    a.plot(
+        np.degrees(np.linspace(0, 2 * np.pi, len(r.tsa), endpoint=False)),
+        r.tsa,
+        lw=0.7,
+        label=f"impulse {amp}",
+    )
 a.set_xlabel("pinion angle [deg]")
 a.set_ylabel("TSA [signal units]")
 a.set_title("Time-synchronous average")

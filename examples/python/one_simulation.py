@@ -18,7 +18,9 @@ out = Path(sys.argv[1] if len(sys.argv) > 1 else ".")
 out.mkdir(parents=True, exist_ok=True)
 r = geardyn.simulate(geardyn.Scenario.builtin(), speed_rpm=5000)
 s = r.summary
-print(f"DTE rms {s['dte_rms_um']:.3f} um, mesh force {s['mesh_force_min_n']:.0f}..{s['mesh_force_max_n']:.0f} N, {s['impact_state']}")
+print(
+    f"DTE rms {s['dte_rms_um']:.3f} um, mesh force {s['mesh_force_min_n']:.0f}..{s['mesh_force_max_n']:.0f} N, {s['impact_state']}"
+)
 
 n = 4 * s["samples_per_mesh_period"]
 t_ms = (r.time_s[:n] - r.time_s[0]) * 1e3
@@ -31,6 +33,8 @@ b.plot(r.dte_um, r.column("dte_rate_m_per_s"), lw=0.5)
 b.set_xlabel("DTE [um]")
 b.set_ylabel("DTE rate [m/s]")
 b.set_title("Phase portrait")
-fig.suptitle(f"Built-in pair at {s['pinion_speed_rpm']:.0f} rpm (mesh frequency {s['mesh_frequency_hz']:.0f} Hz)")
+fig.suptitle(
+    f"Built-in pair at {s['pinion_speed_rpm']:.0f} rpm (mesh frequency {s['mesh_frequency_hz']:.0f} Hz)"
+)
 fig.tight_layout()
 fig.savefig(out / "one_simulation.png", dpi=120)

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import sys
 from pathlib import Path
+from typing import Literal
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -21,13 +22,16 @@ s = geardyn.Scenario.builtin()
 crack = geardyn.Crack(q0_mm=8.0, lc_mm=75.0, angle_deg=60.0)
 
 fig, ax = plt.subplots(figsize=(8, 4.5))
-for model, style in (("coupled", "-"), ("paper", "--")):
+models: tuple[tuple[Literal["paper", "coupled"], str], ...] = (("coupled", "-"), ("paper", "--"))
+for model, style in models:
     k = geardyn.stiffness(s, faults=[crack], model=model)
     assert k.healthy_n_per_m is not None
     deg = np.degrees(k.angle_rad)
     ax.plot(deg, k.healthy_n_per_m / 1e9, style, color="0.6", label=f"{model}: healthy")
     ax.plot(deg, k.stiffness_n_per_m / 1e9, style, label=f"{model}: crack q0 = 8 mm")
-    print(f"{model}: mean K healthy {np.mean(k.healthy_n_per_m):.4e} N/m, cracked {k.mean_n_per_m:.4e} N/m")
+    print(
+        f"{model}: mean K healthy {np.mean(k.healthy_n_per_m):.4e} N/m, cracked {k.mean_n_per_m:.4e} N/m"
+    )
 ax.set_xlim(0, 40)
 ax.set_xlabel("pinion angle [deg]")
 ax.set_ylabel("mesh stiffness [10^9 N/m]")

@@ -272,7 +272,8 @@ fn run(cli: Cli) -> Result<()> {
 
 /// Is this error the user's input (exit 2) rather than a failure (exit 1)?
 fn is_input_error(e: &anyhow::Error) -> bool {
-    e.chain().any(|c| c.downcast_ref::<UsageError>().is_some()) || geardyn_scenario::is_input_error(e)
+    e.chain().any(|c| c.downcast_ref::<UsageError>().is_some())
+        || geardyn_scenario::is_input_error(e)
 }
 
 fn main() -> ExitCode {

@@ -106,9 +106,13 @@ pub(crate) fn detached<T: Send>(
 #[pyfunction]
 fn _panic_inside_guard(py: Python<'_>, detach: bool) -> PyResult<()> {
     if detach {
-        detached(py, || -> anyhow::Result<()> { panic!("test panic (released GIL)") })
+        detached(py, || -> anyhow::Result<()> {
+            panic!("test panic (released GIL)")
+        })
     } else {
-        guarded(py, || -> anyhow::Result<()> { panic!("test panic (GIL held)") })
+        guarded(py, || -> anyhow::Result<()> {
+            panic!("test panic (GIL held)")
+        })
     }
 }
 

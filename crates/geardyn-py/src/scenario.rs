@@ -29,8 +29,10 @@ fn to_python<'py>(py: Python<'py>, v: &FieldValue) -> PyResult<Bound<'py, PyAny>
         toml::Value::Boolean(b) => PyBool::new(py, *b).to_owned().into_any(),
         toml::Value::String(s) => PyString::new(py, s).into_any(),
         toml::Value::Array(a) => {
-            let items: Vec<Bound<'py, PyAny>> =
-                a.iter().map(|x| to_python(py, x)).collect::<PyResult<_>>()?;
+            let items: Vec<Bound<'py, PyAny>> = a
+                .iter()
+                .map(|x| to_python(py, x))
+                .collect::<PyResult<_>>()?;
             PyList::new(py, items)?.into_any()
         }
         toml::Value::Table(t) => {
@@ -48,17 +50,28 @@ fn from_python(path: &str, v: &Bound<'_, PyAny>) -> Result<FieldValue, ScenarioE
     let bad = || {
         ScenarioError(format!(
             "invalid `{path}` = {}: must be a number, a string, a boolean or a list of them",
-            v.repr().map(|r| r.to_string()).unwrap_or_else(|_| "?".into())
+            v.repr()
+                .map(|r| r.to_string())
+                .unwrap_or_else(|_| "?".into())
         ))
     };
     if v.is_instance_of::<PyBool>() {
-        return v.extract::<bool>().map(toml::Value::Boolean).map_err(|_| bad());
+        return v
+            .extract::<bool>()
+            .map(toml::Value::Boolean)
+            .map_err(|_| bad());
     }
     if v.is_instance_of::<PyInt>() {
-        return v.extract::<i64>().map(toml::Value::Integer).map_err(|_| bad());
+        return v
+            .extract::<i64>()
+            .map(toml::Value::Integer)
+            .map_err(|_| bad());
     }
     if v.is_instance_of::<PyString>() {
-        return v.extract::<String>().map(toml::Value::String).map_err(|_| bad());
+        return v
+            .extract::<String>()
+            .map(toml::Value::String)
+            .map_err(|_| bad());
     }
     if let Ok(f) = v.extract::<f64>() {
         // Python floats and numpy scalars.
@@ -119,11 +132,20 @@ impl PyScenario {
 
     /// A copy with the `(path, value)` pairs set (`None` removes an optional
     /// key), validated as a whole scenario.
-    fn with_fields(&self, py: Python<'_>, changes: Vec<(String, Option<Bound<'_, PyAny>>)>) -> PyResult<Self> {
+    fn with_fields(
+        &self,
+        py: Python<'_>,
+        changes: Vec<(String, Option<Bound<'_, PyAny>>)>,
+    ) -> PyResult<Self> {
         guarded(py, || {
             let changes: Vec<(String, Option<FieldValue>)> = changes
                 .iter()
-                .map(|(p, v)| Ok((p.clone(), v.as_ref().map(|v| from_python(p, v)).transpose()?)))
+                .map(|(p, v)| {
+                    Ok((
+                        p.clone(),
+                        v.as_ref().map(|v| from_python(p, v)).transpose()?,
+                    ))
+                })
                 .collect::<Result<_, ScenarioError>>()?;
             Ok(PyScenario {
                 inner: self.inner.with_fields(&changes)?,
@@ -168,7 +190,8 @@ pub fn faults_of(scenario: &Scenario, tables: &[String]) -> anyhow::Result<Vec<F
 #[pyfunction]
 fn check_fault(py: Python<'_>, table: &str) -> PyResult<String> {
     guarded(py, || {
-        let f: FaultToml = serde_json::from_str(table).map_err(|e| ScenarioError(format!("fault: {e}")))?;
+        let f: FaultToml =
+            serde_json::from_str(table).map_err(|e| ScenarioError(format!("fault: {e}")))?;
         geardyn_scenario::faults::to_fault(&f, 0)?;
         Ok(serde_json::to_string(&f)?)
     })
@@ -198,10 +221,18 @@ fn profile<'py>(
         let which = match gear {
             "pinion" => Which::Pinion,
             "gear" => Which::Gear,
-            _ => return Err(ScenarioError(format!("invalid gear {gear:?}: must be \"pinion\" or \"gear\"")).into()),
+            _ => {
+                return Err(ScenarioError(format!(
+                    "invalid gear {gear:?}: must be \"pinion\" or \"gear\""
+                ))
+                .into())
+            }
         };
         if points < 2 {
-            return Err(ScenarioError(format!("invalid points = {points}: must be at least 2 per segment")).into());
+            return Err(ScenarioError(format!(
+                "invalid points = {points}: must be at least 2 per segment"
+            ))
+            .into());
         }
         let pair = scenario.inner.gear_pair()?;
         let p = ToothProfile::new(&pair, which);
@@ -224,7 +255,10 @@ fn profile<'py>(
                     None,
                 ))
             }
-            _ => Err(ScenarioError(format!("invalid shape {shape:?}: must be \"tooth\" or \"gear\"")).into()),
+            _ => Err(ScenarioError(format!(
+                "invalid shape {shape:?}: must be \"tooth\" or \"gear\""
+            ))
+            .into()),
         }
     })?;
     let d = PyDict::new(py);
@@ -238,7 +272,11 @@ fn profile<'py>(
 /// The mesh stiffness over one pinion revolution with the faults (JSON
 /// tables added to the scenario's), by the scenario's model.
 #[pyfunction]
-fn stiffness<'py>(py: Python<'py>, scenario: &PyScenario, faults: Vec<String>) -> PyResult<Bound<'py, PyDict>> {
+fn stiffness<'py>(
+    py: Python<'py>,
+    scenario: &PyScenario,
+    faults: Vec<String>,
+) -> PyResult<Bound<'py, PyDict>> {
     let s = &scenario.inner;
     let r = detached(py, || {
         let faults = faults_of(s, &faults)?;
@@ -246,20 +284,34 @@ fn stiffness<'py>(py: Python<'py>, scenario: &PyScenario, faults: Vec<String>) -
     })?;
     let d = PyDict::new(py);
     let c = &r.curve;
-    d.set_item("angle_rad", vec1(py, (0..c.len()).map(|i| c.angle(i)).collect()))?;
+    d.set_item(
+        "angle_rad",
+        vec1(py, (0..c.len()).map(|i| c.angle(i)).collect()),
+    )?;
     d.set_item("stiffness_n_per_m", vec1(py, c.values.clone()))?;
     d.set_item("pairs_in_contact", vec1(py, c.pairs_in_contact.clone()))?;
     d.set_item("largest_share", vec1(py, r.largest_share.clone()))?;
     d.set_item("paper_n_per_m", vec1(py, r.paper.values.clone()))?;
-    d.set_item("healthy_n_per_m", r.healthy.as_ref().map(|h| vec1(py, h.values.clone())))?;
-    d.set_item("tangent_n_per_m", r.coupled.as_ref().map(|c| vec1(py, c.tangent.values.clone())))?;
+    d.set_item(
+        "healthy_n_per_m",
+        r.healthy.as_ref().map(|h| vec1(py, h.values.clone())),
+    )?;
+    d.set_item(
+        "tangent_n_per_m",
+        r.coupled
+            .as_ref()
+            .map(|c| vec1(py, c.tangent.values.clone())),
+    )?;
     d.set_item(
         "loaded_ste_um",
         r.coupled
             .as_ref()
             .map(|c| vec1(py, c.transmission_error.iter().map(|e| e * 1e6).collect())),
     )?;
-    d.set_item("summary", serde_json::to_string(&r.summary).map_err(|e| crate::to_py_err(py, e.into()))?)?;
+    d.set_item(
+        "summary",
+        serde_json::to_string(&r.summary).map_err(|e| crate::to_py_err(py, e.into()))?,
+    )?;
     Ok(d)
 }
 
@@ -285,20 +337,34 @@ fn simulate<'py>(
         table.extend_from_slice(&r.row(i));
     }
     let states: Vec<f64> = r.trajectory.states.iter().flatten().copied().collect();
-    let accel: Vec<f64> = r.trajectory.accelerations.iter().flatten().copied().collect();
+    let accel: Vec<f64> = r
+        .trajectory
+        .accelerations
+        .iter()
+        .flatten()
+        .copied()
+        .collect();
     let d = PyDict::new(py);
     d.set_item("table", mat(py, n, cols, table)?)?;
     d.set_item("columns", run::SIMULATION_COLUMNS.to_vec())?;
     d.set_item("states", mat(py, n, states.len() / n.max(1), states)?)?;
     d.set_item("accelerations", mat(py, n, accel.len() / n.max(1), accel)?)?;
-    d.set_item("summary", serde_json::to_string(&r.summary()).map_err(|e| crate::to_py_err(py, e.into()))?)?;
+    d.set_item(
+        "summary",
+        serde_json::to_string(&r.summary()).map_err(|e| crate::to_py_err(py, e.into()))?,
+    )?;
     Ok(d)
 }
 
 /// `speed_grid(from, to, step)`: the speed list of `geardyn bifurcation
 /// --from --to --step` [rpm] (the same rounding).
 #[pyfunction]
-fn speed_grid<'py>(py: Python<'py>, from: f64, to: f64, step: f64) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
+fn speed_grid<'py>(
+    py: Python<'py>,
+    from: f64,
+    to: f64,
+    step: f64,
+) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
     let v = guarded(py, || Ok(geardyn::studies::speed_grid(from, to, step)?))?;
     Ok(vec1(py, v))
 }

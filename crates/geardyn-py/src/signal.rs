@@ -28,40 +28,39 @@ fn indicators<'py>(
         None => None,
     };
     let r = detached(py, || {
-        let position = match (angle, sample_rate_hz, speed_rpm) {
-            (Some(a), None, None) => {
-                if a.len() != x.len() {
-                    return Err(ScenarioError(format!(
-                        "angle_rad has {} samples, signal {}: give one angle per sample",
-                        a.len(),
-                        x.len()
-                    ))
-                    .into());
-                }
-                ShaftPosition::Angle(a)
-            }
-            (None, Some(fs), Some(rpm)) => {
-                for (name, v) in [("sample_rate_hz", fs), ("speed_rpm", rpm)] {
-                    if !(v.is_finite() && v > 0.0) {
+        let position =
+            match (angle, sample_rate_hz, speed_rpm) {
+                (Some(a), None, None) => {
+                    if a.len() != x.len() {
                         return Err(ScenarioError(format!(
-                            "invalid {name} = {v}: must be a positive number"
+                            "angle_rad has {} samples, signal {}: give one angle per sample",
+                            a.len(),
+                            x.len()
                         ))
                         .into());
                     }
+                    ShaftPosition::Angle(a)
                 }
-                ShaftPosition::Uniform {
-                    sample_rate_hz: fs,
-                    revolution_period_s: 60.0 / rpm,
+                (None, Some(fs), Some(rpm)) => {
+                    for (name, v) in [("sample_rate_hz", fs), ("speed_rpm", rpm)] {
+                        if !(v.is_finite() && v > 0.0) {
+                            return Err(ScenarioError(format!(
+                                "invalid {name} = {v}: must be a positive number"
+                            ))
+                            .into());
+                        }
+                    }
+                    ShaftPosition::Uniform {
+                        sample_rate_hz: fs,
+                        revolution_period_s: 60.0 / rpm,
+                    }
                 }
-            }
-            _ => {
-                return Err(ScenarioError(
+                _ => return Err(ScenarioError(
                     "shaft position: give either angle_rad, or both sample_rate_hz and speed_rpm"
                         .into(),
                 )
-                .into())
-            }
-        };
+                .into()),
+            };
         run::signal_indicators(x, position, teeth, points_per_revolution)
     })?;
     let d = PyDict::new(py);

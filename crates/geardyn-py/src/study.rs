@@ -9,7 +9,7 @@ use std::time::Duration;
 use geardyn::analysis::SweepMode;
 use geardyn::studies::{CaseResult, Study};
 use geardyn_scenario::run::{
-    impact_name, speed_study, Clock, EvolveParam, Evolution, StudyHooks, StudySettings,
+    impact_name, speed_study, Clock, Evolution, EvolveParam, StudyHooks, StudySettings,
 };
 use geardyn_scenario::ScenarioError;
 use pyo3::prelude::*;
@@ -157,15 +157,29 @@ fn leg_dict<'py>(py: Python<'py>, name: &str, study: &Study) -> PyResult<Bound<'
     )?;
     d.set_item(
         "clusters",
-        vec1(py, c.iter().map(|c| c.classification.clusters as u64).collect::<Vec<u64>>()),
+        vec1(
+            py,
+            c.iter()
+                .map(|c| c.classification.clusters as u64)
+                .collect::<Vec<u64>>(),
+        ),
     )?;
-    d.set_item("reason", PyList::new(py, c.iter().map(|c| c.classification.reason.to_string()))?)?;
-    d.set_item("lambda_per_s", col(&|c| c.exponent.map_or(nan, |e| e.per_second)))?;
+    d.set_item(
+        "reason",
+        PyList::new(py, c.iter().map(|c| c.classification.reason.to_string()))?,
+    )?;
+    d.set_item(
+        "lambda_per_s",
+        col(&|c| c.exponent.map_or(nan, |e| e.per_second)),
+    )?;
     d.set_item(
         "lambda_std_error_per_s",
         col(&|c| c.exponent.map_or(nan, |e| e.std_error_per_second)),
     )?;
-    d.set_item("lambda_per_period", col(&|c| c.exponent.map_or(nan, |e| e.per_period)))?;
+    d.set_item(
+        "lambda_per_period",
+        col(&|c| c.exponent.map_or(nan, |e| e.per_period)),
+    )?;
     d.set_item("mesh_force_min_n", col(&|c| c.mesh_force_min_n))?;
     d.set_item("mesh_force_max_n", col(&|c| c.mesh_force_max_n))?;
     d.set_item("delta_min_um", col(&|c| c.delta_min_m * 1e6))?;
@@ -176,9 +190,17 @@ fn leg_dict<'py>(py: Python<'py>, name: &str, study: &Study) -> PyResult<Bound<'
     )?;
     d.set_item(
         "steps_per_mesh_period",
-        vec1(py, c.iter().map(|c| c.steps_per_mesh_period as u64).collect::<Vec<u64>>()),
+        vec1(
+            py,
+            c.iter()
+                .map(|c| c.steps_per_mesh_period as u64)
+                .collect::<Vec<u64>>(),
+        ),
     )?;
-    d.set_item("failure", PyList::new(py, c.iter().map(|c| c.failure.clone()))?)?;
+    d.set_item(
+        "failure",
+        PyList::new(py, c.iter().map(|c| c.failure.clone()))?,
+    )?;
     let mut case = Vec::new();
     let mut point = Vec::new();
     let mut delta = Vec::new();
@@ -225,16 +247,32 @@ fn bifurcation<'py>(
     let s = &scenario.inner;
     let prep = crate::guarded(py, || {
         let mode = mode_of(mode)?;
-        let settings = settings_of(clock, steps_per_mesh, transient_mesh_periods, points, exponent)?;
+        let settings = settings_of(
+            clock,
+            steps_per_mesh,
+            transient_mesh_periods,
+            points,
+            exponent,
+        )?;
         Ok((mode, settings))
     })?;
     let (mode, settings) = prep;
-    let legs_n = if mode == SweepMode::Continuation { 2 } else { 1 };
-    let legs = run_detached(py, speeds.len() * legs_n, progress.as_ref(), threads, |hooks| {
-        let faults = faults_of(s, &faults)?;
-        let (_, _, legs) = speed_study(s, &faults, &speeds, mode, &settings, hooks)?;
-        Ok(legs)
-    })?;
+    let legs_n = if mode == SweepMode::Continuation {
+        2
+    } else {
+        1
+    };
+    let legs = run_detached(
+        py,
+        speeds.len() * legs_n,
+        progress.as_ref(),
+        threads,
+        |hooks| {
+            let faults = faults_of(s, &faults)?;
+            let (_, _, legs) = speed_study(s, &faults, &speeds, mode, &settings, hooks)?;
+            Ok(legs)
+        },
+    )?;
     let out = PyList::empty(py);
     for l in &legs {
         out.append(leg_dict(py, l.name, &l.study)?)?;
@@ -268,7 +306,13 @@ fn evolve<'py>(
     let (mode, settings) = crate::guarded(py, || {
         Ok((
             mode_of(mode)?,
-            settings_of(clock, steps_per_mesh, transient_mesh_periods, points, exponent)?,
+            settings_of(
+                clock,
+                steps_per_mesh,
+                transient_mesh_periods,
+                points,
+                exponent,
+            )?,
         ))
     })?;
     let param = EvolveParam::parse(param);

@@ -66,13 +66,17 @@ def test_stiffness_paper_model_equals_cli(cli: CliRunner, tmp_path: Path) -> Non
     assert k.summary == read_json(tmp_path / "summary.json")
 
 
-def test_stiffness_coupled_model_equals_cli(cli: CliRunner, coupled_file: Path, tmp_path: Path) -> None:
+def test_stiffness_coupled_model_equals_cli(
+    cli: CliRunner, coupled_file: Path, tmp_path: Path
+) -> None:
     cli("--config", str(coupled_file), "stiffness", "--out", str(tmp_path))
     c = read_csv(tmp_path / "stiffness.csv")
     k = geardyn.stiffness(model="coupled")
     assert k.model == "coupled"
     assert same_bits(k.stiffness_n_per_m, floats(c["secant_n_per_m"]))
-    assert k.tangent_n_per_m is not None and same_bits(k.tangent_n_per_m, floats(c["tangent_n_per_m"]))
+    assert k.tangent_n_per_m is not None and same_bits(
+        k.tangent_n_per_m, floats(c["tangent_n_per_m"])
+    )
     assert k.loaded_ste_um is not None and same_bits(k.loaded_ste_um, floats(c["loaded_ste_um"]))
     assert same_bits(k.paper_n_per_m, floats(c["paper_n_per_m"]))
     assert same_bits(k.largest_share, floats(c["largest_share"]))
@@ -89,7 +93,9 @@ def test_stiffness_with_a_crack_equals_cli(cli: CliRunner, tmp_path: Path) -> No
     c = read_csv(tmp_path / "stiffness_faults.csv")
     k = geardyn.stiffness(faults=[crack])
     assert same_bits(k.stiffness_n_per_m, floats(c["faulty_n_per_m"]))
-    assert k.healthy_n_per_m is not None and same_bits(k.healthy_n_per_m, floats(c["healthy_n_per_m"]))
+    assert k.healthy_n_per_m is not None and same_bits(
+        k.healthy_n_per_m, floats(c["healthy_n_per_m"])
+    )
     s = read_json(tmp_path / "summary.json")
     assert s["mean_n_per_m"] == k.mean_n_per_m and s["faults"] == 1 == k.summary["faults"]
 
@@ -104,9 +110,10 @@ def test_simulate_equals_cli_npy(cli: CliRunner, tmp_path: Path, speed: float) -
     r = geardyn.simulate(speed_rpm=speed)
     assert same_bits(r.table, table)
     assert r.summary == read_json(tmp_path / "summary.json")
-    assert r.columns == read_csv(tmp_path / "timeseries.csv").keys() or list(
-        read_csv(tmp_path / "timeseries.csv").keys()
-    ) == r.columns
+    assert (
+        r.columns == read_csv(tmp_path / "timeseries.csv").keys()
+        or list(read_csv(tmp_path / "timeseries.csv").keys()) == r.columns
+    )
     # The named accessors are the table's columns.
     assert same_bits(r.dte_um, table[:, 2]) and same_bits(r.mesh_force_n, table[:, 4])
     # The SI states give the table's micrometre columns.
@@ -124,7 +131,8 @@ def test_simulate_with_a_spall_equals_cli(cli: CliRunner, tmp_path: Path) -> Non
         str(tmp_path),
     )
     r = geardyn.simulate(
-        speed_rpm=4000, faults=[geardyn.Spall(length_mm=35, width_mm=4, depth_mm=1.2, start_mm=49.76)]
+        speed_rpm=4000,
+        faults=[geardyn.Spall(length_mm=35, width_mm=4, depth_mm=1.2, start_mm=49.76)],
     )
     assert same_bits(r.table, np.load(tmp_path / "timeseries.npy"))
     assert r.summary["label"] == "1 fault(s)"
@@ -152,7 +160,9 @@ def _check_leg_against_cli(leg: geardyn.StudyLeg, cases: list, section: dict, na
                 assert same_bits(np.array([c[key]]), np.array([v])), key
     rows = [j for j, l in enumerate(section["leg"]) if l == name]
     assert same_bits(leg.section_delta_um, floats([section["delta_um"][j] for j in rows]))
-    assert same_bits(leg.section_delta_rate_mm_s, floats([section["delta_rate_mm_s"][j] for j in rows]))
+    assert same_bits(
+        leg.section_delta_rate_mm_s, floats([section["delta_rate_mm_s"][j] for j in rows])
+    )
 
 
 @pytest.mark.parametrize("mode", ["independent", "continuation"])
@@ -207,7 +217,9 @@ def test_bifurcation_with_a_crack_equals_cli(cli: CliRunner, tmp_path: Path) -> 
     )
     leg = b[""]
     assert leg.settings["clock"] == read_json(tmp_path / "cases.json")["settings"]["clock"]
-    _check_leg_against_cli(leg, read_json(tmp_path / "cases.json")["cases"], read_csv(tmp_path / "section.csv"), "")
+    _check_leg_against_cli(
+        leg, read_json(tmp_path / "cases.json")["cases"], read_csv(tmp_path / "section.csv"), ""
+    )
     assert np.all(np.isnan(leg.lambda_per_s))
 
 
@@ -240,6 +252,18 @@ def test_evolve_equals_cli(cli: CliRunner, tmp_path: Path, param: str, values: l
 
 
 def test_cases_csv_has_no_duplicate_columns(cli: CliRunner, tmp_path: Path) -> None:
-    cli("bifurcation", "--from", "3000", "--to", "3000", "--step", "10", "--points", "40", "--out", str(tmp_path))
+    cli(
+        "bifurcation",
+        "--from",
+        "3000",
+        "--to",
+        "3000",
+        "--step",
+        "10",
+        "--points",
+        "40",
+        "--out",
+        str(tmp_path),
+    )
     header = (tmp_path / "cases.csv").read_text().splitlines()[0].split(",")
     assert len(header) == len(set(header)), header

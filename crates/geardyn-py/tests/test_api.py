@@ -42,8 +42,15 @@ def test_replace_sets_exactly_the_named_fields() -> None:
     u = s.replace(load__torque_nm=3000.0)
     assert u["load.torque_nm"] == 3000.0
     # Changing the helix angle changes the geometry the library derives.
-    assert geardyn.geometry(t)["base_helix_angle_deg"] < 25.0 < geardyn.geometry(t)["transverse_pressure_angle_deg"] + 25
-    assert geardyn.geometry(t)["contact_ratio"]["overlap"] > geardyn.geometry(s)["contact_ratio"]["overlap"]
+    assert (
+        geardyn.geometry(t)["base_helix_angle_deg"]
+        < 25.0
+        < geardyn.geometry(t)["transverse_pressure_angle_deg"] + 25
+    )
+    assert (
+        geardyn.geometry(t)["contact_ratio"]["overlap"]
+        > geardyn.geometry(s)["contact_ratio"]["overlap"]
+    )
 
 
 @pytest.mark.parametrize(
@@ -58,7 +65,9 @@ def test_replace_sets_exactly_the_named_fields() -> None:
         ("solver.speed_rpm", object(), ["solver.speed_rpm", "number"]),
     ],
 )
-def test_bad_fields_raise_input_errors_that_name_them(field: str, value: object, needles: list) -> None:  # type: ignore[type-arg]
+def test_bad_fields_raise_input_errors_that_name_them(
+    field: str, value: object, needles: list
+) -> None:  # type: ignore[type-arg]
     with pytest.raises(InputError) as e:
         geardyn.Scenario.builtin().replace(**{field: value})
     assert isinstance(e.value, ValueError)
@@ -67,11 +76,15 @@ def test_bad_fields_raise_input_errors_that_name_them(field: str, value: object,
 
 
 def test_malformed_toml_names_the_line() -> None:
-    text = geardyn.Scenario.builtin_toml().replace("helix_angle_deg = 20.0", "helix_angle_deg = = 20.0")
+    text = geardyn.Scenario.builtin_toml().replace(
+        "helix_angle_deg = 20.0", "helix_angle_deg = = 20.0"
+    )
     with pytest.raises(InputError, match="line"):
         geardyn.Scenario.from_toml(text)
     with pytest.raises(InputError, match="module"):
-        geardyn.Scenario.from_toml(geardyn.Scenario.builtin_toml().replace("normal_module_mm = 7.0", "module = 7.0"))
+        geardyn.Scenario.from_toml(
+            geardyn.Scenario.builtin_toml().replace("normal_module_mm = 7.0", "module = 7.0")
+        )
     with pytest.raises(FileNotFoundError):
         geardyn.Scenario.from_toml("no_such_file.toml")
     with pytest.raises(InputError, match="no field"):
@@ -98,14 +111,24 @@ def test_fault_objects_check_their_keys() -> None:
     with pytest.raises(InputError):
         geardyn.Crack(angle_deg=60, q0_mm=4, lc_mm=75, gear="ring")  # type: ignore[arg-type]
     c = geardyn.Crack(angle_deg=60, q0_mm=4, lc_mm=75, tooth=3)
-    assert c.table() == {"kind": "crack", "angle_deg": 60, "q0_mm": 4, "qe_mm": 0.0, "lc_mm": 75, "tooth": 3, "gear": "pinion"}
+    assert c.table() == {
+        "kind": "crack",
+        "angle_deg": 60,
+        "q0_mm": 4,
+        "qe_mm": 0.0,
+        "lc_mm": 75,
+        "tooth": 3,
+        "gear": "pinion",
+    }
 
 
 def test_faults_out_of_range_for_the_pair_are_input_errors() -> None:
     with pytest.raises(InputError, match="fault"):
         geardyn.stiffness(faults=[geardyn.Crack(angle_deg=60, q0_mm=400, lc_mm=75)])
     with pytest.raises(InputError):
-        geardyn.stiffness(faults=[geardyn.Spall(length_mm=35, width_mm=4, depth_mm=1.2, start_mm=500)])
+        geardyn.stiffness(
+            faults=[geardyn.Spall(length_mm=35, width_mm=4, depth_mm=1.2, start_mm=500)]
+        )
     with pytest.raises(InputError, match="faults\\[0\\]"):
         geardyn.stiffness(faults=["crack"])  # type: ignore[list-item]
 
@@ -142,12 +165,28 @@ def test_a_crack_lowers_the_stiffness_where_its_tooth_meshes() -> None:
         (lambda: geardyn.profile(points=1), "points"),
         (lambda: geardyn.stiffness(model="fe"), "fe"),  # type: ignore[arg-type]
         (lambda: geardyn.stiffness("builtin"), "Scenario"),  # type: ignore[arg-type]
-        (lambda: geardyn.indicators([1.0, float("nan")] * 600, teeth=29, sample_rate_hz=1000, speed_rpm=600), "finite"),
+        (
+            lambda: geardyn.indicators(
+                [1.0, float("nan")] * 600, teeth=29, sample_rate_hz=1000, speed_rpm=600
+            ),
+            "finite",
+        ),
         (lambda: geardyn.indicators(np.ones(100), teeth=29), "shaft position"),
         (lambda: geardyn.indicators(np.ones(100), teeth=29, angle_rad=np.ones(10)), "angle_rad"),
-        (lambda: geardyn.indicators(np.ones((10, 10)), teeth=29, sample_rate_hz=1e3, speed_rpm=60), "shape"),
-        (lambda: geardyn.indicators(np.ones(100), teeth=29, sample_rate_hz=-1.0, speed_rpm=60), "sample_rate_hz"),
-        (lambda: geardyn.indicators(np.ones(100), teeth=0, sample_rate_hz=1e3, speed_rpm=60), "teeth"),
+        (
+            lambda: geardyn.indicators(
+                np.ones((10, 10)), teeth=29, sample_rate_hz=1e3, speed_rpm=60
+            ),
+            "shape",
+        ),
+        (
+            lambda: geardyn.indicators(np.ones(100), teeth=29, sample_rate_hz=-1.0, speed_rpm=60),
+            "sample_rate_hz",
+        ),
+        (
+            lambda: geardyn.indicators(np.ones(100), teeth=0, sample_rate_hz=1e3, speed_rpm=60),
+            "teeth",
+        ),
     ],
 )
 def test_bad_arguments_raise_input_errors(call: object, needle: str) -> None:
@@ -210,7 +249,9 @@ def test_keyboard_interrupt_stops_a_bifurcation_within_a_second() -> None:
 
 def test_progress_reaches_the_total_and_an_exception_in_it_stops_the_run() -> None:
     seen: list = []  # type: ignore[type-arg]
-    b = geardyn.bifurcation(speeds=[3000.0, 3500.0, 4000.0], progress=lambda d, n: seen.append((d, n)), exponent=False)
+    b = geardyn.bifurcation(
+        speeds=[3000.0, 3500.0, 4000.0], progress=lambda d, n: seen.append((d, n)), exponent=False
+    )
     assert b.complete
     assert seen[-1] == (3, 3) and all(n == 3 for _, n in seen)
     assert [d for d, _ in seen] == sorted(d for d, _ in seen)
@@ -220,7 +261,9 @@ def test_progress_reaches_the_total_and_an_exception_in_it_stops_the_run() -> No
             raise RuntimeError("stop here")
 
     with pytest.raises(RuntimeError, match="stop here"):
-        geardyn.bifurcation(speeds=geardyn.speed_grid(1000, 4000, 10), progress=boom, exponent=False)
+        geardyn.bifurcation(
+            speeds=geardyn.speed_grid(1000, 4000, 10), progress=boom, exponent=False
+        )
 
 
 def test_tqdm_works_as_progress() -> None:

@@ -13,6 +13,7 @@ Newmark runs; the module runs in about a minute.
 from __future__ import annotations
 
 import importlib.util
+import inspect
 import math
 import subprocess
 import sys
@@ -142,18 +143,12 @@ class FakeStiffness:
         n: int = 3600,
     ) -> None:
         theta = np.arange(n) * (2.0 * math.pi / n)
-        shape = (
-            np.cos(Z1 * theta) + 0.3 * np.sin(2 * Z1 * theta) + 0.5 * np.cos(theta)
-        )
+        shape = np.cos(Z1 * theta) + 0.3 * np.sin(2 * Z1 * theta) + 0.5 * np.cos(theta)
         self.angle_rad = theta
         self.stiffness_n_per_m = mean * (1.0 + amplitude * shape)
-        self.pairs_in_contact = np.where(np.cos(Z1 * theta) > 0, 3, 2).astype(
-            np.uint8
-        )
+        self.pairs_in_contact = np.where(np.cos(Z1 * theta) > 0, 3, 2).astype(np.uint8)
         self.tangent_n_per_m = (
-            None
-            if tangent_mean is None
-            else tangent_mean * (1.0 + 0.8 * amplitude * shape)
+            None if tangent_mean is None else tangent_mean * (1.0 + 0.8 * amplitude * shape)
         )
         k = self.stiffness_n_per_m
         self.summary = {
@@ -204,6 +199,16 @@ def test_missing_ross_raises_import_error_naming_the_pip_package(
     )
 
 
+def test_ross_2_is_refused_with_the_version_it_needs(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    old = ModuleType("ross")
+    old.__version__ = "2.3.0"  # type: ignore[attr-defined]
+    monkeypatch.setitem(sys.modules, "ross", old)
+    with pytest.raises(ImportError, match=r"ROSS >= 3\.0.*found 2\.3\.0"):
+        gr.gear_elements(GEOMETRY, 0, 0)
+
+
 def test_the_adapter_does_not_import_ross() -> None:
     code = textwrap.dedent(
         f"""
@@ -221,16 +226,12 @@ def test_the_adapter_does_not_import_ross() -> None:
         print("ok")
         """
     )
-    out = subprocess.run(
-        [sys.executable, "-c", code], capture_output=True, text=True, check=False
-    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=False)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == "ok"
 
 
-def test_geometry_given_to_ross_is_the_scenarios_and_keeps_the_torsional_lever() -> (
-    None
-):
+def test_geometry_given_to_ross_is_the_scenarios_and_keeps_the_torsional_lever() -> None:
     helical = gr.ross_mesh_geometry(GEOMETRY, "helical")
     # No profile shift: the working pitch circle is the reference one, where
     # the scenario gives beta = 20 deg and alpha_n = 26 deg (paper.toml).
@@ -240,9 +241,7 @@ def test_geometry_given_to_ross_is_the_scenarios_and_keeps_the_torsional_lever()
         d = helical.pitch_diameter_m(which)
         assert d == pytest.approx(2e-3 * GEOMETRY[which]["pitch_radius_mm"], rel=1e-12)
         # ROSS's torsional lever r cos(a) cos(b) is r_b cos(beta_b).
-        lever = d / 2 * math.cos(helical.pressure_angle_rad) * math.cos(
-            helical.helix_angle_rad
-        )
+        lever = d / 2 * math.cos(helical.pressure_angle_rad) * math.cos(helical.helix_angle_rad)
         assert lever == pytest.approx(rb * math.cos(BETA_B), rel=1e-12)
         # ROSS's radial direction cosine sin(alpha_n) is the transverse
         # line of action's radial part sin(alpha_t) cos(beta_b).
@@ -298,9 +297,7 @@ def test_curve_spans_the_driving_rotors_angle_over_a_pinion_revolution(
     # The gear driving: one pinion revolution is z1/z2 of the gear's.
     by_gear = gr.ross_mesh_stiffness(paper, GEOMETRY, "curve", driving="gear")
     assert by_gear.period_rad == pytest.approx(2 * math.pi * Z1 / Z2, rel=1e-15)
-    np.testing.assert_allclose(
-        by_gear.theta_rad[:-1], paper.angle_rad * Z1 / Z2, rtol=1e-13
-    )
+    np.testing.assert_allclose(by_gear.theta_rad[:-1], paper.angle_rad * Z1 / Z2, rtol=1e-13)
     np.testing.assert_array_equal(by_gear.stiffness_n_per_m, curve.stiffness_n_per_m)
 
 
@@ -334,9 +331,7 @@ def _stiff_rotor(rs: Any) -> Any:
     """
     rigid = rs.Material(name="rigid_light", rho=100.0, E=2e17, G_s=8e16)
     shaft = [rs.ShaftElement(L=0.1, idl=0.0, odl=0.05, material=rigid)]
-    bearings = [
-        rs.BearingElement(n=n, kxx=1e14, kyy=1e14, kzz=1e14, cxx=0.0) for n in (0, 1)
-    ]
+    bearings = [rs.BearingElement(n=n, kxx=1e14, kyy=1e14, kzz=1e14, cxx=0.0) for n in (0, 1)]
     return rs.Rotor(shaft, [], bearings)
 
 
@@ -366,9 +361,7 @@ def _example_rotors(rs: Any) -> tuple[Any, Any]:
             rs.BearingElement(n=3, kxx=183.9e6, kyy=200.4e6, cxx=3e3),
         ],
     )
-    shaft2 = [
-        rs.ShaftElement(L=L, idl=0.0, odl=0.15, material=steel) for L in [0.3, 5, 0.1]
-    ]
+    shaft2 = [rs.ShaftElement(L=L, idl=0.0, odl=0.15, material=steel) for L in [0.3, 5, 0.1]]
     rotor2 = rs.Rotor(
         shaft2,
         [rs.DiskElement(n=2, m=7.45, Id=0.0745, Ip=0.149)],
@@ -474,16 +467,25 @@ def test_torsional_mode_follows_the_mesh_stiffness(
 @pytest.mark.parametrize("coupling", ["helical", "transverse"])
 def test_mesh_damping_is_geardyns(rs: Any, coupled: FakeStiffness, coupling: str) -> None:
     zeta = 0.03
-    model = gr.multi_rotor(
-        GEOMETRY,
-        coupled,
-        _stiff_rotor(rs),
-        _stiff_rotor(rs),
-        0,
-        0,
-        coupling=coupling,
-        mesh_damping_ratio=zeta,
-    )
+
+    def build() -> Any:
+        return gr.multi_rotor(
+            GEOMETRY,
+            coupled,
+            _stiff_rotor(rs),
+            _stiff_rotor(rs),
+            0,
+            0,
+            coupling=coupling,
+            mesh_damping_ratio=zeta,
+        )
+
+    if "mesh_damping_ratio" not in inspect.signature(rs.MultiRotor).parameters:
+        # ROSS 3.0: no mesh damping ratio; refused rather than dropped.
+        with pytest.raises(ValueError, match=r"ROSS >= 3\.1"):
+            build()
+        return
+    model = build()
     i1, i2 = model.mesh.driving_gear.Ip, model.mesh.driven_gear.Ip
     # geardyn: c_m = 2 zeta sqrt(K m_e), m_e = I1 I2 / (I1 r_b2^2 + I2 r_b1^2).
     m_e = i1 * i2 / (i1 * RB2**2 + i2 * RB1**2)
@@ -575,9 +577,7 @@ def test_ross_own_stiffness_differs_and_the_override_takes_effect(
 
 
 @pytest.mark.parametrize("driving", ["pinion", "gear"])
-def test_time_response_follows_geardyns_curve(
-    rs: Any, paper: FakeStiffness, driving: str
-) -> None:
+def test_time_response_follows_geardyns_curve(rs: Any, paper: FakeStiffness, driving: str) -> None:
     f = FACTOR["helical"]
     model = gr.multi_rotor(
         GEOMETRY, paper, _stiff_rotor(rs), _stiff_rotor(rs), 0, 0, kind="curve", driving=driving

@@ -114,11 +114,17 @@ fn child<'a>(
     };
     table.get(key).ok_or_else(|| {
         let known: Vec<&String> = table.keys().collect();
-        ScenarioError(format!("`{path}`: no field `{key}` here; fields: {known:?}"))
+        ScenarioError(format!(
+            "`{path}`: no field `{key}` here; fields: {known:?}"
+        ))
     })
 }
 
-fn set(root: &mut toml::Value, path: &str, value: Option<&toml::Value>) -> Result<(), ScenarioError> {
+fn set(
+    root: &mut toml::Value,
+    path: &str,
+    value: Option<&toml::Value>,
+) -> Result<(), ScenarioError> {
     let keys: Vec<&str> = path.split('.').collect();
     let (last, parents) = keys.split_last().expect("split yields one key at least");
     let mut node = root;
@@ -180,7 +186,10 @@ mod tests {
         );
         let t = s
             .with_fields(&[
-                ("pair.helix_angle_deg".into(), Some(toml::Value::Integer(25))),
+                (
+                    "pair.helix_angle_deg".into(),
+                    Some(toml::Value::Integer(25)),
+                ),
                 ("pair.pinion.teeth".into(), Some(toml::Value::Float(31.0))),
             ])
             .unwrap();
@@ -197,11 +206,20 @@ mod tests {
     fn bad_fields_and_values_are_named() {
         let s = Scenario::builtin();
         let e = s.field("pair.modul_mm").unwrap_err().0;
-        assert!(e.contains("modul_mm") && e.contains("normal_module_mm"), "{e}");
+        assert!(
+            e.contains("modul_mm") && e.contains("normal_module_mm"),
+            "{e}"
+        );
         let e = s.with_field("dynamics.pinion.mass_kg", -1.0).unwrap_err().0;
-        assert!(e.contains("dynamics.pinion.mass_kg") && e.contains("-1") && e.contains("positive"), "{e}");
+        assert!(
+            e.contains("dynamics.pinion.mass_kg") && e.contains("-1") && e.contains("positive"),
+            "{e}"
+        );
         let e = s.with_field("pair.pinion.teeth", 29.5).unwrap_err().0;
-        assert!(e.contains("pair.pinion.teeth") && e.contains("whole"), "{e}");
+        assert!(
+            e.contains("pair.pinion.teeth") && e.contains("whole"),
+            "{e}"
+        );
         let e = s.with_field("pair", 1.0).unwrap_err().0;
         assert!(e.contains("table"), "{e}");
         let e = s.with_field("load.torque_nm", f64::NAN).unwrap_err().0;
@@ -212,15 +230,24 @@ mod tests {
     fn optional_keys_insert_and_remove() {
         let s = Scenario::builtin();
         let t = s
-            .with_fields(&[("dynamics.pinion.inertia_kg_m2".into(), Some(toml::Value::Float(0.5)))])
+            .with_fields(&[(
+                "dynamics.pinion.inertia_kg_m2".into(),
+                Some(toml::Value::Float(0.5)),
+            )])
             .unwrap();
         assert_eq!(t.dynamics.pinion.inertia_kg_m2, Some(0.5));
         let u = t
             .with_fields(&[("dynamics.pinion.inertia_kg_m2".into(), None)])
             .unwrap();
-        assert_eq!(u.dynamics.pinion.inertia_kg_m2, s.dynamics.pinion.inertia_kg_m2);
+        assert_eq!(
+            u.dynamics.pinion.inertia_kg_m2,
+            s.dynamics.pinion.inertia_kg_m2
+        );
         let e = s
-            .with_fields(&[("dynamics.pinion.colour".into(), Some(toml::Value::Float(1.0)))])
+            .with_fields(&[(
+                "dynamics.pinion.colour".into(),
+                Some(toml::Value::Float(1.0)),
+            )])
             .unwrap_err()
             .0;
         assert!(e.contains("colour"), "{e}");

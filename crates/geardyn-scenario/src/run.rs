@@ -72,7 +72,9 @@ pub struct StiffnessRun {
 
 fn fit_json(e: Option<&FitError>) -> Value {
     match e {
-        Some(e) => json!({ "max_pct": 100.0 * e.max_relative, "mean_pct": 100.0 * e.mean_relative }),
+        Some(e) => {
+            json!({ "max_pct": 100.0 * e.max_relative, "mean_pct": 100.0 * e.mean_relative })
+        }
         None => Value::Null,
     }
 }
@@ -301,7 +303,11 @@ pub fn dte_rate(model: &GearDynamics, traj: &Trajectory) -> Vec<f64> {
 }
 
 /// Runs the scenario's model with mesh stiffness `k` at `speed_rpm`.
-pub fn simulate_with(scenario: &Scenario, k: &MeshStiffness, speed_rpm: f64) -> Result<(GearDynamics, Trajectory, Vec<f64>)> {
+pub fn simulate_with(
+    scenario: &Scenario,
+    k: &MeshStiffness,
+    speed_rpm: f64,
+) -> Result<(GearDynamics, Trajectory, Vec<f64>)> {
     let pair = scenario.gear_pair()?;
     let model = scenario.dynamics_model(&pair, k, speed_rpm)?;
     let traj = simulate(&model, &scenario.solver.simulation_params())?;
@@ -311,7 +317,11 @@ pub fn simulate_with(scenario: &Scenario, k: &MeshStiffness, speed_rpm: f64) -> 
 
 /// Runs the scenario with `faults` at `speed_rpm` (the scenario's
 /// `solver.speed_rpm` when `None`).
-pub fn simulation(scenario: &Scenario, faults: &[Fault], speed_rpm: Option<f64>) -> Result<SimulationRun> {
+pub fn simulation(
+    scenario: &Scenario,
+    faults: &[Fault],
+    speed_rpm: Option<f64>,
+) -> Result<SimulationRun> {
     let k = mesh_stiffness(scenario, faults)?;
     let rpm = speed_rpm.unwrap_or(scenario.solver.speed_rpm);
     let (model, trajectory, dte_rate) = simulate_with(scenario, &k, rpm)?;
@@ -416,7 +426,11 @@ impl<'a> StudyHooks<'a> {
 
 /// The model at `rpm` with the scenario's mesh stiffness with `faults`
 /// (healthy when there are none), and that stiffness.
-pub fn scenario_model(scenario: &Scenario, faults: &[Fault], rpm: f64) -> Result<(GearDynamics, MeshStiffness)> {
+pub fn scenario_model(
+    scenario: &Scenario,
+    faults: &[Fault],
+    rpm: f64,
+) -> Result<(GearDynamics, MeshStiffness)> {
     let pair = scenario.gear_pair()?;
     let k = mesh_stiffness(scenario, faults)?;
     let model = scenario.dynamics_model(&pair, &k, rpm)?;
@@ -434,9 +448,9 @@ pub fn speed_study(
     settings: &StudySettings,
     hooks: &StudyHooks<'_>,
 ) -> Result<(GearDynamics, StudyParams, Vec<StudyLeg>)> {
-    let first = *speeds
-        .first()
-        .ok_or_else(|| ScenarioError("speeds: the list is empty; give at least one speed [rpm]".into()))?;
+    let first = *speeds.first().ok_or_else(|| {
+        ScenarioError("speeds: the list is empty; give at least one speed [rpm]".into())
+    })?;
     let (model, _) = scenario_model(scenario, faults, first)?;
     let clock = if faults.is_empty() {
         SectionClock::MeshPeriod
@@ -520,7 +534,9 @@ impl<'a> Evolution<'a> {
         speed_rpm: f64,
     ) -> Result<Evolution<'a>> {
         let (Some(&lo), Some(&hi)) = (values.first(), values.last()) else {
-            return Err(ScenarioError("values: the list is empty; give at least one value".into()).into());
+            return Err(
+                ScenarioError("values: the list is empty; give at least one value".into()).into(),
+            );
         };
         let (severity, base_k) = match &param {
             EvolveParam::Fault(g) => {
@@ -533,7 +549,12 @@ impl<'a> Evolution<'a> {
             EvolveParam::Field(path) => {
                 scenario.with_field(path, lo)?;
                 let reuse = ["dynamics.", "solver."].iter().any(|p| path.starts_with(p));
-                (None, reuse.then(|| mesh_stiffness(scenario, &faults)).transpose()?)
+                (
+                    None,
+                    reuse
+                        .then(|| mesh_stiffness(scenario, &faults))
+                        .transpose()?,
+                )
             }
         };
         Ok(Evolution {
@@ -567,7 +588,10 @@ impl<'a> Evolution<'a> {
             }
             (EvolveParam::Field(path), _) => {
                 let bad = |e: String| geardyn::Error::invalid(path.clone(), v, e);
-                let s = self.scenario.with_field(path, v).map_err(|e| bad(e.to_string()))?;
+                let s = self
+                    .scenario
+                    .with_field(path, v)
+                    .map_err(|e| bad(e.to_string()))?;
                 let p = s.gear_pair().map_err(|e| bad(e.to_string()))?;
                 let k = match &self.base_k {
                     Some(k) => k.clone(),
@@ -576,7 +600,9 @@ impl<'a> Evolution<'a> {
                 s.dynamics_model(&p, &k, self.speed_rpm)
                     .map_err(|e| bad(e.to_string()))
             }
-            (EvolveParam::Fault(_), None) => unreachable!("a fault evolution has its severity model"),
+            (EvolveParam::Fault(_), None) => {
+                unreachable!("a fault evolution has its severity model")
+            }
         }
     }
 
@@ -590,7 +616,7 @@ impl<'a> Evolution<'a> {
     ) -> Result<(StudyParams, Study)> {
         let params = settings.params_with_clock(mode, self.clock());
         let model_at = |v: f64| self.model_at(v);
-        let study = parameter_evolution(values, self.speed_rpm, &model_at, &params, hooks.hooks())?;
+        let study = parameter_evolution(values, self.speed_rpm, model_at, &params, hooks.hooks())?;
         Ok((params, study))
     }
 }

@@ -21,7 +21,7 @@ use anyhow::{bail, Result};
 use clap::Args;
 use geardyn::analysis::SweepMode;
 use geardyn::studies::{detail_run, CaseResult};
-use geardyn_scenario::run::{EvolveParam, Evolution, StudyHooks};
+use geardyn_scenario::run::{Evolution, EvolveParam, StudyHooks};
 
 use super::bifurcation::{Interrupted, ModeArg, StudyArgs};
 use super::study_out::{interrupt_flag, progress_bar, write_detail, write_study, Leg};

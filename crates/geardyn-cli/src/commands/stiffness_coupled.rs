@@ -14,7 +14,6 @@ use crate::output::{num, write_atomic, Csv};
 use crate::plot::{Figure, Series};
 use crate::scenario::Scenario;
 
-
 /// Writes `stiffness.csv` (secant and tangent K, loaded STE, the paper
 /// model's K, pairs in contact and the largest pair share), `summary.json`
 /// and the plots to `out`.

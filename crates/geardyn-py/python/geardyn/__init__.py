@@ -77,7 +77,9 @@ def _scenario(s: Optional[Scenario]) -> Scenario:
     if s is None:
         return Scenario.builtin()
     if not isinstance(s, Scenario):
-        raise InputError(f"scenario = {s!r}: must be a geardyn.Scenario (or None for the built-in one)")
+        raise InputError(
+            f"scenario = {s!r}: must be a geardyn.Scenario (or None for the built-in one)"
+        )
     return s
 
 
@@ -142,7 +144,9 @@ def simulate(
     the scenario's faults and ``faults``. Same numbers as ``geardyn
     simulate``'s ``timeseries.npy`` and ``summary.json``."""
     s = _scenario(scenario)
-    d = _native.simulate(s._native, None if speed_rpm is None else float(speed_rpm), _fault_tables(faults))
+    d = _native.simulate(
+        s._native, None if speed_rpm is None else float(speed_rpm), _fault_tables(faults)
+    )
     d["summary"] = json.loads(d["summary"])
     d["columns"] = list(d["columns"])
     return SimulationResult(**d)

@@ -133,8 +133,6 @@ def _fault_tables(faults: Optional[Sequence[Fault]]) -> List[str]:
         if not isinstance(f, (Crack, Spall)):
             from .errors import InputError
 
-            raise InputError(
-                f"faults[{i}] = {f!r}: must be a geardyn.Crack or geardyn.Spall"
-            )
+            raise InputError(f"faults[{i}] = {f!r}: must be a geardyn.Crack or geardyn.Spall")
         out.append(json.dumps(f.table()))
     return out

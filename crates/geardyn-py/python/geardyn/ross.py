@@ -20,8 +20,9 @@ geometry for the gears, instead of ROSS's own:
 
 ROSS is imported only inside these functions: ``geardyn`` works without it,
 and they raise :class:`ImportError` naming ``pip install ross-rotordynamics``
-when it is missing. Written against ROSS 3.1.0 (which needs Python >= 3.13;
-pip gives 2.3.0 on Python 3.11 and 3.12).
+when it is missing. Written against ROSS 3.1.0 (Python >= 3.13) and checked
+with 3.0.0 (Python >= 3.12; no mesh damping ratio); ROSS 2.x (what pip gives
+on Python 3.11) has another MultiRotor API and is refused.
 
 What ROSS does on its own (ROSS 3.1.0, ``ross/multi_rotor/mesh.py``):
 
@@ -38,7 +39,10 @@ What ROSS does on its own (ROSS 3.1.0, ``ross/multi_rotor/mesh.py``):
   a constant Hertzian stiffness ``pi b E / (4 (1 - nu^2))``, each tooth
   independent of the others (no coupling through the gear bodies, load
   shared by stiffness). ``update_mesh_stiffness=True`` makes ROSS's time
-  responses interpolate that curve at the driving rotor's angle at each step.
+  responses interpolate that curve at the driving rotor's angle at each step
+  (in ``run_time_response(..., method="newmark")`` or with a speed array,
+  ROSS's own integration; its default method, ``scipy.signal.lsim``, uses
+  the constant).
 - ``square_varying_stiffness`` gives a square wave about ``k`` instead.
 - ROSS takes no user curve through its constructor. The curve geardyn
   supplies goes into the ``Mesh`` attributes that ``update_mesh_stiffness``
@@ -75,6 +79,7 @@ geardyn's.
 from __future__ import annotations
 
 import importlib
+import inspect
 import json
 import math
 import warnings
@@ -107,11 +112,9 @@ Source = Literal["secant", "tangent"]
 ScalarKind = Literal["mean", "min", "max"]
 Kind = Literal["mean", "min", "max", "curve"]
 
-_INSTALL_HINT = (
-    "geardyn.ross needs ROSS, the rotordynamics package: "
-    "pip install ross-rotordynamics"
-)
+_INSTALL_HINT = "geardyn.ross needs ROSS, the rotordynamics package: pip install ross-rotordynamics"
 _DEFAULT_DENSITY = 7850.0
+_MIN_ROSS = (3, 0)
 # The keyword arguments of ross.MultiRotor that this module sets itself.
 _OWNED_KWARGS = (
     "coupled_nodes",
@@ -138,12 +141,37 @@ class StiffnessResultLike(Protocol):
         """At least ``mean_n_per_m``, ``min_n_per_m``, ``max_n_per_m``, ``model``."""
 
 
+def _version(text: str) -> tuple[int, ...]:
+    """The leading numbers of a version string: "3.1.0rc1" -> (3, 1, 0)."""
+    parts: list[int] = []
+    for piece in text.split("."):
+        digits = ""
+        for ch in piece:
+            if not ch.isdigit():
+                break
+            digits += ch
+        if not digits:
+            break
+        parts.append(int(digits))
+        if len(digits) < len(piece):
+            break
+    return tuple(parts)
+
+
 def _ross() -> ModuleType:
-    """Import ROSS, or say how to install it."""
+    """Import ROSS (3.0 or later), or say how to install it."""
     try:
-        return importlib.import_module("ross")
+        rs = importlib.import_module("ross")
     except ImportError as err:
         raise ImportError(_INSTALL_HINT) from err
+    found = str(getattr(rs, "__version__", "0"))
+    if _version(found) < _MIN_ROSS:
+        raise ImportError(
+            f"geardyn.ross needs ROSS >= 3.0 (its MultiRotor API; ROSS 3.0 needs "
+            f"Python >= 3.12, 3.1 Python >= 3.13), found {found}: "
+            "pip install -U ross-rotordynamics"
+        )
+    return rs
 
 
 # --------------------------------------------------------------------------
@@ -199,11 +227,7 @@ class RossMeshGeometry:
 
     def pitch_diameter_m(self, which: Which) -> float:
         """ROSS's ``pitch_diameter`` of ``which`` [m]."""
-        return (
-            self.pinion_pitch_diameter_m
-            if which == "pinion"
-            else self.gear_pitch_diameter_m
-        )
+        return self.pinion_pitch_diameter_m if which == "pinion" else self.gear_pitch_diameter_m
 
     def teeth(self, which: Which) -> int:
         """Number of teeth of ``which``."""
@@ -216,9 +240,7 @@ class RossMeshGeometry:
 
 def _check_coupling(coupling: str) -> None:
     if coupling not in ("helical", "transverse"):
-        raise ValueError(
-            f"coupling must be 'helical' or 'transverse', not {coupling!r}"
-        )
+        raise ValueError(f"coupling must be 'helical' or 'transverse', not {coupling!r}")
 
 
 def _check_which(name: str, value: str) -> None:
@@ -322,9 +344,7 @@ def _summary(result: Any) -> Mapping[str, Any]:
         parsed: Mapping[str, Any] = json.loads(summary)
         return parsed
     if not isinstance(summary, Mapping):
-        raise TypeError(
-            f"stiffness.summary must be a mapping, not {type(summary).__name__}"
-        )
+        raise TypeError(f"stiffness.summary must be a mapping, not {type(summary).__name__}")
     return summary
 
 
@@ -435,20 +455,14 @@ def ross_mesh_stiffness(
             return factor * float(np.mean(values))
         return factor * float(np.min(values) if kind == "min" else np.max(values))
     if kind != "curve":
-        raise ValueError(
-            f"kind must be 'mean', 'min', 'max' or 'curve', not {kind!r}"
-        )
+        raise ValueError(f"kind must be 'mean', 'min', 'max' or 'curve', not {kind!r}")
     angle = np.asarray(stiffness.angle_rad, dtype=np.float64)
     n = values.size
     if angle.shape != values.shape:
         raise ValueError("angle_rad and the stiffness curve differ in length")
     step = 2.0 * math.pi / n
-    if abs(angle[0]) > 1e-12 or not np.allclose(
-        np.diff(angle), step, rtol=1e-9, atol=0.0
-    ):
-        raise ValueError(
-            "angle_rad must be uniform over one revolution from 0 (step 2 pi / n)"
-        )
+    if abs(angle[0]) > 1e-12 or not np.allclose(np.diff(angle), step, rtol=1e-9, atol=0.0):
+        raise ValueError("angle_rad must be uniform over one revolution from 0 (step 2 pi / n)")
     mean = float(summary["mean_n_per_m"]) if source == "secant" else float(values.mean())
     # Driving rotor's angle: the gear turns z1/z2 of the pinion's angle.
     scale = (
@@ -632,17 +646,13 @@ def gear_elements(
 
 
 def _with_gear(rs: ModuleType, rotor: Any, gear: Any, label: str) -> Any:
-    if any(
-        isinstance(d, rs.GearElement) and d.n == gear.n for d in rotor.disk_elements
-    ):
+    if any(isinstance(d, rs.GearElement) and d.n == gear.n for d in rotor.disk_elements):
         raise ValueError(
             f"the {label} rotor already has a GearElement at node {gear.n}: pass "
             "the rotor without it; geardyn adds the gear from its geometry"
         )
     if gear.n not in rotor.nodes:
-        raise ValueError(
-            f"node {gear.n} is not a node of the {label} rotor (nodes {rotor.nodes})"
-        )
+        raise ValueError(f"node {gear.n} is not a node of the {label} rotor (nodes {rotor.nodes})")
     return rotor.add_elements([gear])
 
 
@@ -764,9 +774,7 @@ def multi_rotor(
             f"{'it' if len(clash) == 1 else 'them'}"
         )
     if kind not in ("mean", "min", "max", "curve"):
-        raise ValueError(
-            f"kind must be 'mean', 'min', 'max' or 'curve', not {kind!r}"
-        )
+        raise ValueError(f"kind must be 'mean', 'min', 'max' or 'curve', not {kind!r}")
     geo = ross_mesh_geometry(geometry, coupling)
     pinion, gear = gear_elements(
         geometry,
@@ -792,9 +800,7 @@ def multi_rotor(
         k = curve.mean_n_per_m
     else:
         scalar: ScalarKind = kind
-        k = ross_mesh_stiffness(
-            stiffness, geometry, scalar, coupling=coupling, source=source
-        )
+        k = ross_mesh_stiffness(stiffness, geometry, scalar, coupling=coupling, source=source)
     zeta = _mesh_damping_ratio_for_ross(mesh_damping_ratio, geo, pinion, gear)
     if driving == "pinion":
         rotors, nodes = (r1, r2), (int(pinion_node), int(gear_node))
@@ -802,6 +808,10 @@ def multi_rotor(
         rotors, nodes = (r2, r1), (int(gear_node), int(pinion_node))
     if zeta != 0.0:
         # ROSS >= 3.1; not passed when zero, so that ROSS 3.0 works without it.
+        if "mesh_damping_ratio" not in inspect.signature(rs.MultiRotor).parameters:
+            raise ValueError(
+                f"mesh_damping_ratio needs ROSS >= 3.1 (Python >= 3.13), found {rs.__version__}"
+            )
         multi_rotor_kwargs["mesh_damping_ratio"] = zeta
     with warnings.catch_warnings():
         # Mesh warns when the widths differ; the gears get none here.
@@ -827,7 +837,10 @@ def set_mesh_stiffness_curve(model: Any, curve: RossStiffnessCurve) -> None:
     rotor's angle modulo the last angle, at each step of
     ``run_time_response`` when ``model.update_mesh_stiffness`` is true), sets
     ``update_mesh_stiffness``, and ``mesh.stiffness`` to the curve's mean for
-    the other analyses. With backlash enabled, ROSS's backlash force reads
+    the other analyses. ROSS follows the curve in
+    ``run_time_response(speed, F, t, method="newmark")`` (or with a speed
+    array); its default method (``scipy.signal.lsim``, a linear
+    time-invariant system) uses the constant ``mesh.stiffness``. With backlash enabled, ROSS's backlash force reads
     ``mesh.backlash``'s table instead (angle by contact ratio); it gets the
     same curve at every contact ratio.
 
@@ -942,9 +955,7 @@ def ross_native_mesh_stiffness(
     rs = _ross()
     for which in ("pinion", "gear"):
         if abs(float(geometry[which].get("profile_shift", 0.0))) > 1e-12:
-            raise ValueError(
-                f"the {which} has a profile shift; ROSS's GearElementTVMS has none"
-            )
+            raise ValueError(f"the {which} has a profile shift; ROSS's GearElementTVMS has none")
     material = rs.Material(
         name="geardyn_material",
         rho=float(density_kg_per_m3),

@@ -44,9 +44,7 @@ class Scenario:
 
     def __init__(self, native: _native.Scenario) -> None:
         if not isinstance(native, _native.Scenario):
-            raise TypeError(
-                "use Scenario.builtin() or Scenario.from_toml(...) to make a scenario"
-            )
+            raise TypeError("use Scenario.builtin() or Scenario.from_toml(...) to make a scenario")
         self._native = native
 
     # -- construction -------------------------------------------------------
