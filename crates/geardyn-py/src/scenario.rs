@@ -344,8 +344,12 @@ fn simulate<'py>(
         .flatten()
         .copied()
         .collect();
+    let unwrapped = guarded(py, || {
+        Ok(geardyn::severity::unwrapped_pinion_angle(&r.trajectory)?)
+    })?;
     let d = PyDict::new(py);
     d.set_item("table", mat(py, n, cols, table)?)?;
+    d.set_item("unwrapped_pinion_angle_rad", vec1(py, unwrapped))?;
     d.set_item("columns", run::SIMULATION_COLUMNS.to_vec())?;
     d.set_item("states", mat(py, n, states.len() / n.max(1), states)?)?;
     d.set_item("accelerations", mat(py, n, accel.len() / n.max(1), accel)?)?;

@@ -307,6 +307,19 @@ def test_arrays_are_numpy_arrays_with_units_and_convert_to_pandas() -> None:
 # -- indicators of a user's signal --------------------------------------------
 
 
+def test_indicators_of_a_simulated_signal_by_its_unwrapped_angle() -> None:
+    r = geardyn.simulate(speed_rpm=5000)
+    a = r.unwrapped_pinion_angle_rad
+    assert np.all(np.diff(a) > 0)
+    turns = (a - r.pinion_angle_rad) / (2 * math.pi)
+    assert np.allclose(turns, np.round(turns), atol=1e-9)
+    ind = geardyn.indicators(r.column("pinion_accel_y_m_per_s2"), teeth=29, angle_rad=a)
+    assert ind.revolutions == round((a[-1] - a[0]) / (2 * math.pi))
+    # The healthy pair's TSA is periodic in the mesh: 29 equal peaks.
+    spectrum = np.abs(np.fft.rfft(ind.tsa))
+    assert np.argmax(spectrum[1:]) + 1 in (29, 58, 87)
+
+
 def test_indicators_of_a_sine_match_closed_forms() -> None:
     # 10 revolutions of a 600 rpm shaft, sampled at 10 kHz; a sine at the
     # 29th order (mesh frequency of a 29-tooth gear).

@@ -171,7 +171,17 @@ def coupled() -> FakeStiffness:
 
 @pytest.fixture(scope="module")
 def rs() -> Any:
-    ross = pytest.importorskip("ross")
+    """ROSS 3.0 or later; the tests that need it skip without it."""
+    try:
+        ross = pytest.importorskip("ross")
+    except Exception as err:  # ROSS 2.3 with plotly 6 raises ValueError on import
+        pytest.skip(f"ross fails to import: {type(err).__name__}: {err}"[:300])
+    found = str(getattr(ross, "__version__", "0"))
+    if gr._version(found) < (3, 0):
+        pytest.skip(
+            f"ROSS {found} installed; geardyn.ross needs ROSS >= 3.0 (Python >= 3.12; "
+            "pip gives 2.x on older Pythons)"
+        )
     return ross
 
 
@@ -308,8 +318,12 @@ def test_gear_inertia_is_a_hollow_cylinder() -> None:
     # Independent: the annulus's volume and inertia by radial quadrature.
     rr = np.linspace(ri, r, 20001)
     dm = DENSITY * 2 * math.pi * rr * b
-    m = np.trapezoid(dm, rr)
-    ip = np.trapezoid(dm * rr**2, rr)
+
+    def trapezoid(f: np.ndarray) -> float:
+        return float(np.sum(0.5 * (f[1:] + f[:-1]) * np.diff(rr)))
+
+    m = trapezoid(dm)
+    ip = trapezoid(dm * rr**2)
     assert inertia.mass_kg == pytest.approx(m, rel=1e-8)
     assert inertia.polar_kg_m2 == pytest.approx(ip, rel=1e-8)
     assert inertia.diametral_kg_m2 == pytest.approx(ip / 2 + m * b**2 / 12, rel=1e-8)

@@ -143,6 +143,10 @@ class SimulationResult:
         their rates (m, rad, m/s, rad/s).
     accelerations
         ``samples x 6`` SI accelerations of the six coordinates.
+    unwrapped_pinion_angle_rad
+        The pinion angle counted from the start of the record, increasing
+        (``2 pi r`` plus :attr:`pinion_angle_rad` in recorded revolution
+        ``r``): the shaft position :func:`geardyn.indicators` takes.
     summary
         The keys of ``geardyn simulate``'s ``summary.json``.
     """
@@ -151,6 +155,7 @@ class SimulationResult:
     columns: List[str]
     states: FloatArray
     accelerations: FloatArray
+    unwrapped_pinion_angle_rad: FloatArray
     summary: Dict[str, Any]
 
     def column(self, name: str) -> FloatArray:
@@ -180,7 +185,7 @@ class SimulationResult:
 
     @property
     def pinion_angle_rad(self) -> FloatArray:
-        """Pinion angle, unwrapped [rad]."""
+        """Pinion angle within its revolution [rad] (0 at each revolution start)."""
         return self.column("pinion_angle_rad")
 
     def to_pandas(self) -> "pandas.DataFrame":
