@@ -129,5 +129,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     scenario::register(m)?;
     study::register(m)?;
     signal::register(m)?;
+    signal::register_studies(m)?;
     Ok(())
 }

@@ -85,3 +85,67 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(indicators, m)?)?;
     Ok(())
 }
+
+fn study_dict<'py>(
+    py: Python<'py>,
+    study: &geardyn::severity::SeverityStudy,
+) -> PyResult<Bound<'py, PyDict>> {
+    let columns = study.columns();
+    let n = study.rows.len();
+    let mut values = Vec::with_capacity(n * columns.len());
+    for i in 0..n {
+        values.extend(columns.iter().map(|c| c.values[i].unwrap_or(f64::NAN)));
+    }
+    let d = PyDict::new(py);
+    d.set_item("severities", vec1(py, study.severities()))?;
+    d.set_item(
+        "columns",
+        columns.iter().map(|c| c.name.clone()).collect::<Vec<_>>(),
+    )?;
+    d.set_item("values", crate::arrays::mat(py, n, columns.len(), values)?)?;
+    d.set_item(
+        "study",
+        serde_json::to_string(study).map_err(|e| to_py_err(py, e.into()))?,
+    )?;
+    Ok(d)
+}
+
+/// The severity study of `kind` (`crack`, `spall`, `synthetic`) at
+/// `speed_rpm`: every indicator against the fault's size.
+#[pyfunction]
+#[pyo3(signature = (scenario, kind, speed_rpm, snr_db, seed, severities))]
+fn severity_study<'py>(
+    py: Python<'py>,
+    scenario: &crate::scenario::PyScenario,
+    kind: &str,
+    speed_rpm: f64,
+    snr_db: Option<f64>,
+    seed: u64,
+    severities: Option<PyReadonlyArray1<'py, f64>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let sev: Option<Vec<f64>> = severities.map(|s| s.as_array().to_vec());
+    let s = &scenario.inner;
+    let r = detached(py, || {
+        let kind = geardyn_scenario::severity::FaultKind::parse(kind)?;
+        let r = geardyn_scenario::severity::run(s, kind, speed_rpm, snr_db, seed, sev.as_deref())?;
+        Ok((kind, r))
+    })?;
+    let (kind, r) = r;
+    let d = study_dict(py, &r.study)?;
+    d.set_item("fault", kind.name())?;
+    d.set_item("severity_column", kind.severity_column())?;
+    d.set_item("description", r.description.clone())?;
+    d.set_item(
+        "named",
+        match &r.named {
+            Some(n) => Some(study_dict(py, n)?),
+            None => None,
+        },
+    )?;
+    Ok(d)
+}
+
+pub fn register_studies(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(severity_study, m)?)?;
+    Ok(())
+}

@@ -267,3 +267,24 @@ def test_cases_csv_has_no_duplicate_columns(cli: CliRunner, tmp_path: Path) -> N
     )
     header = (tmp_path / "cases.csv").read_text().splitlines()[0].split(",")
     assert len(header) == len(set(header)), header
+
+
+@pytest.mark.parametrize("fault,snr", [("spall", None), ("crack", 20.0)])
+def test_severity_study_equals_cli(cli: CliRunner, tmp_path: Path, fault: str, snr: float) -> None:
+    args = ["indicators", fault, "--speed", "3000", "--out", str(tmp_path)]
+    if snr is not None:
+        args += ["--snr-db", str(snr), "--seed", "5"]
+    cli(*args)
+    r = geardyn.severity_study(None, fault, 3000, snr_db=snr, seed=5)  # type: ignore[arg-type]
+    for study, folder in ((r, tmp_path), (r.named, tmp_path / "table2")):
+        if folder == tmp_path / "table2" and fault == "spall":
+            assert study is None
+            continue
+        assert study is not None
+        c = read_csv(folder / "indicators.csv")
+        assert same_bits(study.severities, floats(c[study.severity_column]))
+        for name in study.columns:
+            assert same_bits(study.column(name), floats(c[name])), name
+        doc = read_json(folder / "indicators.json")
+        assert study.study["scores"] == doc["study"]["scores"]
+        assert study.scores()["method1_rms"]["trend"] == doc["study"]["scores"][1]["trend"]

@@ -174,7 +174,7 @@ def rs() -> Any:
     """ROSS 3.0 or later; the tests that need it skip without it."""
     try:
         ross = pytest.importorskip("ross")
-    except Exception as err:  # ROSS 2.3 with plotly 6 raises ValueError on import
+    except ValueError as err:  # ROSS 2.3 with plotly 6 fails so on import
         pytest.skip(f"ross fails to import: {type(err).__name__}: {err}"[:300])
     found = str(getattr(ross, "__version__", "0"))
     if gr._version(found) < (3, 0):

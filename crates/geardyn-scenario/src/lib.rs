@@ -11,7 +11,8 @@
 //!   study ([`faults::SeverityModel`]).
 //! - [`run`]: the runs built from a scenario (stiffness by either model with
 //!   one summary, simulation, speed and parameter studies, the geometry
-//!   summary), so that both front ends compute the same numbers to the bit.
+//!   summary), so that both front ends compute the same numbers to the bit;
+//!   [`severity`]: the indicators against a fault's size.
 //! - [`is_input_error`]: which errors are the user's input (CLI exit code 2,
 //!   a Python `ValueError`).
 
@@ -19,6 +20,7 @@ pub mod faults;
 mod field;
 pub mod run;
 pub mod scenario;
+pub mod severity;
 
 pub use field::FieldValue;
 pub use scenario::{Scenario, ScenarioError, BUILTIN_TOML};

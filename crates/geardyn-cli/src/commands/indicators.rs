@@ -13,82 +13,15 @@
 
 use std::path::Path;
 
-use anyhow::{bail, Result};
-use geardyn::geometry::GearPair;
-use geardyn::indicators::MeasurementNoise;
-use geardyn::severity::{
-    severity_study, synthetic_tooth_fault, IndicatorColumn, SeverityStudy, SeverityStudyConfig,
-};
-use geardyn::stiffness::MeshStiffness;
+use anyhow::Result;
+use geardyn::severity::{IndicatorColumn, SeverityStudy};
 use serde_json::json;
 
-use crate::faults::{Growing, SeverityModel};
 use crate::output::{num, write_atomic, Csv};
 use crate::plot::{Figure, Grid, Series};
 use crate::scenario::Scenario;
-use crate::UsageError;
 
-/// Which fault grows.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum FaultKind {
-    /// Root crack on one pinion tooth; severity the crack percentage [%].
-    Crack,
-    /// Spall on one pinion tooth; severity the spall length [mm].
-    Spall,
-    /// The synthetic stand-in; severity the fraction of stiffness lost in
-    /// one tooth's contact window [-].
-    Synthetic,
-}
-
-impl FaultKind {
-    /// Name used in file contents.
-    pub fn name(self) -> &'static str {
-        self.growing().map_or("synthetic", Growing::name)
-    }
-
-    /// The growing fault of the faults module, `None` for the synthetic one.
-    pub fn growing(self) -> Option<Growing> {
-        match self {
-            FaultKind::Crack => Some(Growing::Crack),
-            FaultKind::Spall => Some(Growing::Spall),
-            FaultKind::Synthetic => None,
-        }
-    }
-
-    /// Column name of the severity, with its unit.
-    pub fn severity_column(self) -> &'static str {
-        self.growing()
-            .map_or("synthetic_stiffness_loss_fraction", Growing::field)
-    }
-
-    /// Axis label of the severity.
-    pub fn severity_axis(self) -> &'static str {
-        self.growing().map_or(
-            "SYNTHETIC fault: stiffness loss in one tooth's window [-]",
-            Growing::axis,
-        )
-    }
-
-    /// The severities swept, with `named` (exact geometries at their own
-    /// severities, e.g. Table 2's crack cases) merged in:
-    ///
-    /// - crack: 0..78 % in steps of 6 %, and the named cases;
-    /// - spall: length 0..70 mm in steps of 5 mm;
-    /// - synthetic: 0..0.5 in steps of 0.05.
-    pub fn severities(self, named: &[f64]) -> Vec<f64> {
-        let sweep = |n: usize, step: f64| (0..=n).map(move |i| i as f64 * step);
-        let mut s: Vec<f64> = match self {
-            FaultKind::Crack => sweep(13, 6.0).chain(named.iter().copied()).collect(),
-            FaultKind::Spall => sweep(14, 5.0).chain(named.iter().copied()).collect(),
-            FaultKind::Synthetic => sweep(10, 0.05)
-                .map(|v| (v * 100.0).round() / 100.0)
-                .collect(),
-        };
-        s.sort_by(f64::total_cmp);
-        s.dedup();
-        s
-    }
-}
+pub use geardyn_scenario::severity::{label, FaultKind};
 
 /// The settings of one `geardyn indicators` call.
 #[derive(Debug, Clone)]
@@ -105,90 +38,36 @@ pub struct IndicatorsArgs<'a> {
     pub out: &'a Path,
 }
 
-/// Type of a fault model: severity -> faulty stiffness.
-pub type FaultModel<'a> = Box<dyn Fn(f64) -> geardyn::Result<MeshStiffness> + Sync + 'a>;
-
-/// The fault model of `kind` for `scenario` (whose healthy stiffness is
-/// `healthy`), the severities of the sweep (one fault shape throughout),
-/// a description of the fault, and the severities of exact named
-/// geometries the model also knows (Table 2's crack cases), studied apart
-/// because their shapes differ from the sweep's.
-pub fn fault_model<'a>(
-    kind: FaultKind,
-    scenario: &Scenario,
-    pair: &GearPair,
-    healthy: &'a MeshStiffness,
-) -> Result<(FaultModel<'a>, Vec<f64>, String, Vec<f64>)> {
-    let Some(growing) = kind.growing() else {
-        // One tooth is in contact for eps_gamma mesh periods.
-        let window = pair.contact_ratios.total;
-        return Ok((
-            Box::new(move |s| synthetic_tooth_fault(healthy, s, window)),
-            kind.severities(&[]),
-            label(kind),
-            Vec::new(),
-        ));
-    };
-    let sev = SeverityModel::new(scenario, scenario_faults(scenario)?, growing)?;
-    let named: Vec<f64> = sev.named_severities().iter().map(|(v, _)| *v).collect();
-    let severities = kind.severities(&[]);
-    for &v in &severities {
-        sev.check(v)?;
-    }
-    let description = format!("{} fault: {}", kind.name(), sev.description);
-    Ok((
-        Box::new(move |s| sev.stiffness(s)),
-        severities,
-        description,
-        named,
-    ))
-}
-
-fn scenario_faults(scenario: &Scenario) -> Result<Vec<geardyn::faults::Fault>> {
-    Ok(crate::faults::from_scenario_and_flags(scenario, &[], &[])?)
-}
-
 /// Runs the study for `args` on `scenario` and writes its files.
 pub fn run(scenario: &Scenario, args: &IndicatorsArgs) -> Result<SeverityStudy> {
-    if !(args.speed_rpm.is_finite() && args.speed_rpm > 0.0) {
-        bail!(UsageError(format!(
-            "invalid --speed {}: must be a positive number of rpm",
-            args.speed_rpm
-        )));
-    }
-    let pair = scenario.gear_pair()?;
-    let healthy = crate::faults::mesh_stiffness(scenario, &[])?;
-    let (fault, severities, description, named) =
-        fault_model(args.kind, scenario, &pair, &healthy)?;
-    let mut config = SeverityStudyConfig::new(args.speed_rpm);
-    config.fit = scenario.fit_kind();
-    config.simulation = scenario.solver.simulation_params();
-    config.noise = match args.snr_db {
-        None => None,
-        Some(snr) => Some(MeasurementNoise::new(snr, args.seed)?),
-    };
-    let dynamics = scenario.dynamics_params(&pair);
-    let study = severity_study(&dynamics, &healthy, &fault, &severities, &config)?;
-    write(&study, args, &description)?;
-    if !named.is_empty() {
+    let r = geardyn_scenario::severity::run(
+        scenario,
+        args.kind,
+        args.speed_rpm,
+        args.snr_db,
+        args.seed,
+        None,
+    )?;
+    write(&r.study, args, &r.description)?;
+    if let Some(table) = &r.named {
         // The exact named geometries (Table 2's cases) beside healthy, in
         // their own folder: their shapes differ from the sweep's, so they
         // would disturb its rank correlations.
-        let mut cases = vec![0.0];
-        cases.extend(named);
-        let table = severity_study(&dynamics, &healthy, &fault, &cases, &config)?;
         let out = args.out.join("table2");
         let sub = IndicatorsArgs {
             out: &out,
             ..args.clone()
         };
         write(
-            &table,
+            table,
             &sub,
-            &format!("{description}; here only Table 2's exact case geometries"),
+            &format!(
+                "{}; here only Table 2's exact case geometries",
+                r.description
+            ),
         )?;
     }
-    Ok(study)
+    Ok(r.study)
 }
 
 /// The paper's five, in its order, with display names.
@@ -199,13 +78,6 @@ const PAPER: [(&str, &str); 5] = [
     ("crest_factor", "Crest factor"),
     ("impulse_factor", "Impulse factor"),
 ];
-
-fn label(kind: FaultKind) -> String {
-    match kind {
-        FaultKind::Synthetic => "SYNTHETIC stand-in fault (not a crack or spall model)".to_string(),
-        k => format!("{} fault", k.name()),
-    }
-}
 
 fn cell(v: Option<f64>) -> String {
     v.map(num).unwrap_or_default()
@@ -375,19 +247,4 @@ pub fn write(study: &SeverityStudy, args: &IndicatorsArgs, description: &str) ->
     grid(&m2, 2, 3, "Method 2 (% change from healthy)").save(out.join("method2"))?;
     grid(&tsa, 2, 4, "Gear metrics of the faulty TSA").save(out.join("tsa_metrics"))?;
     Ok(())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn severities_merge_the_named_cases_into_the_sweep_in_order() {
-        let s = FaultKind::Crack.severities(&[9.7, 80.7, 12.0]);
-        assert_eq!(s.len(), 14 + 2, "12 % is already a sweep point");
-        assert!(s.windows(2).all(|w| w[1] > w[0]));
-        assert_eq!((s[0], *s.last().unwrap()), (0.0, 80.7));
-        let sp = FaultKind::Spall.severities(&[]);
-        assert_eq!((sp[0], *sp.last().unwrap(), sp.len()), (0.0, 70.0, 15));
-    }
 }

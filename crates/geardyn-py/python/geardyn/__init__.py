@@ -22,7 +22,7 @@ whole API.
 from __future__ import annotations
 
 import json
-from typing import Any, Callable, List, Literal, Optional, Sequence, Union
+from typing import Any, Callable, Dict, List, Literal, Optional, Sequence, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -33,6 +33,7 @@ from .faults import Crack, Fault, Spall, _fault_tables
 from .results import (
     BifurcationResult,
     Profile,
+    SeverityStudy,
     SignalIndicators,
     SimulationResult,
     StiffnessResult,
@@ -53,7 +54,9 @@ __all__ = [
     "bifurcation",
     "evolve",
     "indicators",
+    "severity_study",
     "Profile",
+    "SeverityStudy",
     "StiffnessResult",
     "SimulationResult",
     "StudyLeg",
@@ -340,3 +343,53 @@ def indicators(
         nb4_series=d["nb4_series"],
         revolutions=int(ind["revolutions"]),
     )
+
+
+def _severity(d: Dict[str, Any], fault: str, column: str, description: str) -> SeverityStudy:
+    return SeverityStudy(
+        fault=fault,
+        severity_column=column,
+        severities=d["severities"],
+        columns=list(d["columns"]),
+        values=d["values"],
+        study=json.loads(d["study"]),
+        description=description,
+        named=None,
+    )
+
+
+def severity_study(
+    scenario: Optional[Scenario],
+    fault: Literal["crack", "spall", "synthetic"],
+    speed_rpm: float,
+    *,
+    snr_db: Optional[float] = None,
+    seed: int = 1,
+    severities: Optional[Union[Sequence[float], npt.NDArray[np.float64]]] = None,
+) -> SeverityStudy:
+    """Every indicator against the fault's size at ``speed_rpm``: the paper's
+    five by Methods 1 and 2, FM0, FM4, M6A, M8A, NA4, NB4, ER, SLF, with
+    Spearman scores and the sensitivity rule; the study of ``geardyn
+    indicators`` (same numbers).
+
+    ``fault``: ``"crack"`` (severity the crack percentage [%], by default
+    0..78 % by 6 %), ``"spall"`` (length [mm], 0..70 mm by 5 mm) or
+    ``"synthetic"`` (the stand-in: a fraction of one tooth's stiffness lost).
+    The fault's shape is the scenario's own crack or spall if it has one,
+    else the paper's. ``snr_db`` adds seeded measurement noise;
+    ``severities`` replaces the default sweep (Table 2's cases are then not
+    run apart).
+    """
+    s = _scenario(scenario)
+    sev = None if severities is None else np.ascontiguousarray(severities, dtype=np.float64)
+    d = _native.severity_study(s._native, str(fault), float(speed_rpm), snr_db, int(seed), sev)
+    named = d["named"]
+    out = _severity(d, d["fault"], d["severity_column"], d["description"])
+    if named is not None:
+        out = SeverityStudy(
+            **{
+                **out.__dict__,
+                "named": _severity(named, d["fault"], d["severity_column"], d["description"]),
+            }
+        )
+    return out

@@ -66,3 +66,11 @@ def indicators(
     speed_rpm: Optional[float] = None,
     angle_rad: Optional[npt.NDArray[np.float64]] = None,
 ) -> Dict[str, Any]: ...
+def severity_study(
+    scenario: Scenario,
+    kind: str,
+    speed_rpm: float,
+    snr_db: Optional[float],
+    seed: int,
+    severities: Optional[npt.NDArray[np.float64]],
+) -> Dict[str, Any]: ...

@@ -23,6 +23,7 @@ __all__ = [
     "StudyLeg",
     "BifurcationResult",
     "SignalIndicators",
+    "SeverityStudy",
 ]
 
 FloatArray = npt.NDArray[np.float64]
@@ -335,3 +336,61 @@ class SignalIndicators:
         out["na4"] = self.na4
         out["nb4"] = self.nb4
         return out
+
+
+@dataclass(frozen=True)
+class SeverityStudy:
+    """Every condition indicator against a fault's size at one speed (the
+    study of ``geardyn indicators``).
+
+    Attributes
+    ----------
+    fault
+        ``"crack"``, ``"spall"`` or ``"synthetic"``.
+    severity_column
+        The severity's name with its unit (``crack_pct``, ``spall_length_mm``).
+    severities
+        The severities, in that unit.
+    columns
+        Indicator names (``method1_*``, ``method2_*_pct``, ``tsa_*``, ...).
+    values
+        ``severities x columns``; NaN where an indicator is undefined.
+    study
+        The whole study as the CLI's ``indicators.json`` ``study`` object:
+        ``config``, ``healthy``, ``rows``, ``scores`` (Spearman rho, relative
+        range, trend and sensitivity of every column).
+    description
+        What the fault is.
+    named
+        Table 2's exact crack geometries beside healthy (a study of its own,
+        as the CLI's ``table2/``), or ``None``.
+    """
+
+    fault: str
+    severity_column: str
+    severities: FloatArray
+    columns: List[str]
+    values: FloatArray
+    study: Dict[str, Any]
+    description: str
+    named: Optional["SeverityStudy"]
+
+    def column(self, name: str) -> FloatArray:
+        """One indicator over the severities."""
+        try:
+            return self.values[:, self.columns.index(name)]
+        except ValueError:
+            from .errors import InputError
+
+            raise InputError(f"no indicator {name!r}; indicators: {self.columns}") from None
+
+    def scores(self) -> Dict[str, Dict[str, Any]]:
+        """Each indicator's score (``spearman``, ``relative_range``, ``trend``, ``sensitivity``)."""
+        return {s["name"]: s for s in self.study["scores"]}
+
+    def to_pandas(self) -> "pandas.DataFrame":
+        """One row per severity, one column per indicator."""
+        pd = _pandas()
+        df = pd.DataFrame(self.values, columns=self.columns)
+        df.insert(0, self.severity_column, self.severities)
+        return df
