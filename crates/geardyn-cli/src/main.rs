@@ -195,6 +195,9 @@ fn run(cli: Cli) -> Result<()> {
             let scenario = load()?;
             let faults = faults.faults(&scenario)?;
             let run = geardyn_scenario::run::simulation(&scenario, &faults, *speed)?;
+            for w in &run.warnings {
+                eprintln!("warning: {w}");
+            }
             commands::simulate::write(&run, out)?;
             eprintln!("{}\nwrote {}", run.trajectory.summary, out.display());
             Ok(())

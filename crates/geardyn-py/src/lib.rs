@@ -67,6 +67,19 @@ pub(crate) fn to_py_err(py: Python<'_>, e: anyhow::Error) -> PyErr {
     py_error(py, kind, format!("{e:#}"))
 }
 
+/// Issues each of `messages` as a `geardyn.errors.GeardynWarning`.
+pub(crate) fn warn_all(py: Python<'_>, messages: &[String]) -> PyResult<()> {
+    if messages.is_empty() {
+        return Ok(());
+    }
+    let category = py.import("geardyn.errors")?.getattr("GeardynWarning")?;
+    let warnings = py.import("warnings")?;
+    for m in messages {
+        warnings.call_method1("warn", (m.as_str(), &category, 2))?;
+    }
+    Ok(())
+}
+
 /// The message of a caught panic.
 pub(crate) fn panic_message(payload: Box<dyn std::any::Any + Send>) -> String {
     let what = payload

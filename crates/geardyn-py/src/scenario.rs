@@ -330,6 +330,7 @@ fn simulate<'py>(
         let faults = faults_of(s, &faults)?;
         run::simulation(s, &faults, speed_rpm).context("simulation")
     })?;
+    crate::warn_all(py, &r.warnings)?;
     let n = r.trajectory.time.len();
     let cols = run::SIMULATION_COLUMNS.len();
     let mut table = Vec::with_capacity(n * cols);

@@ -262,19 +262,19 @@ fn bifurcation<'py>(
     } else {
         1
     };
-    let legs = run_detached(
+    let study = run_detached(
         py,
         speeds.len() * legs_n,
         progress.as_ref(),
         threads,
         |hooks| {
             let faults = faults_of(s, &faults)?;
-            let (_, _, legs) = speed_study(s, &faults, &speeds, mode, &settings, hooks)?;
-            Ok(legs)
+            speed_study(s, &faults, &speeds, mode, &settings, hooks)
         },
     )?;
+    crate::warn_all(py, &study.warnings)?;
     let out = PyList::empty(py);
-    for l in &legs {
+    for l in &study.legs {
         out.append(leg_dict(py, l.name, &l.study)?)?;
     }
     Ok(out)

@@ -9,6 +9,7 @@ import math
 import pickle
 import threading
 import time
+from typing import Any
 
 import numpy as np
 import pytest
@@ -314,7 +315,8 @@ def test_indicators_of_a_simulated_signal_by_its_unwrapped_angle() -> None:
     turns = (a - r.pinion_angle_rad) / (2 * math.pi)
     assert np.allclose(turns, np.round(turns), atol=1e-9)
     ind = geardyn.indicators(r.column("pinion_accel_y_m_per_s2"), teeth=29, angle_rad=a)
-    assert ind.revolutions == round((a[-1] - a[0]) / (2 * math.pi))
+    # Whole revolutions only: the record ends a sample short of the last one.
+    assert ind.revolutions == math.floor((a[-1] - a[0]) / (2 * math.pi))
     # The healthy pair's TSA is periodic in the mesh: 29 equal peaks.
     spectrum = np.abs(np.fft.rfft(ind.tsa))
     assert np.argmax(spectrum[1:]) + 1 in (29, 58, 87)
@@ -360,3 +362,27 @@ def test_indicators_by_angle_equal_those_by_uniform_time() -> None:
     # The pulse is what the difference signal keeps: FM4 well above a
     # Gaussian's 3.
     assert a.tsa_metrics["fm4"] > 5
+
+
+# -- physical limits ----------------------------------------------------------
+
+
+def test_a_speed_no_gear_survives_is_refused_by_both_front_ends(cli: Any) -> None:
+    with pytest.raises(InputError) as e:
+        geardyn.simulate(speed_rpm=1e9)
+    assert "burst" in str(e.value) and "1000000000" in str(e.value)
+    with pytest.raises(InputError, match="burst"):
+        geardyn.bifurcation(speeds=[5000.0, 1e7])
+    r = cli("simulate", "--speed", "1e9", "--out", "/nonexistent/never-written", check=False)
+    assert r.returncode == 2 and "burst" in r.stderr
+
+
+def test_a_pitch_line_speed_past_turbo_gears_warns() -> None:
+    with pytest.warns(geardyn.GeardynWarning, match="pitch-line speed"):
+        r = geardyn.simulate(speed_rpm=20000)
+    assert any("pitch-line" in w for w in r.summary["warnings"])
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert geardyn.simulate(speed_rpm=5000).summary["warnings"] == []

@@ -18,6 +18,7 @@
 
 pub mod faults;
 mod field;
+pub mod limits;
 pub mod run;
 pub mod scenario;
 pub mod severity;

@@ -221,6 +221,8 @@ pub struct SimulationRun {
     pub dte_rate: Vec<f64>,
     /// `healthy` or `N fault(s)`.
     pub label: String,
+    /// Physical-limit warnings ([`crate::limits::check_speeds`]).
+    pub warnings: Vec<String>,
 }
 
 /// Columns of the time-series table of a simulation, with units.
@@ -287,6 +289,7 @@ impl SimulationRun {
             "transient_revolutions": traj.settling.revolutions,
             "transient_settled": traj.settling.settled,
             "columns": SIMULATION_COLUMNS,
+            "warnings": self.warnings,
         })
     }
 }
@@ -322,8 +325,9 @@ pub fn simulation(
     faults: &[Fault],
     speed_rpm: Option<f64>,
 ) -> Result<SimulationRun> {
-    let k = mesh_stiffness(scenario, faults)?;
     let rpm = speed_rpm.unwrap_or(scenario.solver.speed_rpm);
+    let warnings = speed_warnings(scenario, &[rpm])?;
+    let k = mesh_stiffness(scenario, faults)?;
     let (model, trajectory, dte_rate) = simulate_with(scenario, &k, rpm)?;
     let label = if faults.is_empty() {
         "healthy".to_string()
@@ -335,7 +339,28 @@ pub fn simulation(
         trajectory,
         dte_rate,
         label,
+        warnings,
     })
+}
+
+/// The physical-limit checks of a run at `speeds_rpm` on the scenario's pair
+/// (an error past the rim burst speed; warnings otherwise).
+pub fn speed_warnings(scenario: &Scenario, speeds_rpm: &[f64]) -> Result<Vec<String>> {
+    let pair = scenario.gear_pair()?;
+    Ok(crate::limits::check_speeds(scenario, &pair, speeds_rpm)?)
+}
+
+/// A speed study's results.
+#[derive(Debug, Clone)]
+pub struct SpeedStudy {
+    /// The model at the first speed (for detail runs).
+    pub model: GearDynamics,
+    /// The library's settings used.
+    pub params: StudyParams,
+    /// One leg for independent runs, `up` and `down` for continuation.
+    pub legs: Vec<StudyLeg>,
+    /// Physical-limit warnings.
+    pub warnings: Vec<String>,
 }
 
 /// The section clock of a study.
@@ -438,8 +463,8 @@ pub fn scenario_model(
 }
 
 /// The speed bifurcation of the scenario with `faults` over `speeds` [rpm]:
-/// one leg for independent runs, `up` and `down` for continuation. Returns
-/// the model at the first speed too (for detail runs).
+/// one leg for independent runs, `up` and `down` for continuation, with the
+/// model at the first speed (for detail runs).
 pub fn speed_study(
     scenario: &Scenario,
     faults: &[Fault],
@@ -447,10 +472,11 @@ pub fn speed_study(
     mode: SweepMode,
     settings: &StudySettings,
     hooks: &StudyHooks<'_>,
-) -> Result<(GearDynamics, StudyParams, Vec<StudyLeg>)> {
+) -> Result<SpeedStudy> {
     let first = *speeds.first().ok_or_else(|| {
         ScenarioError("speeds: the list is empty; give at least one speed [rpm]".into())
     })?;
+    let warnings = speed_warnings(scenario, speeds)?;
     let (model, _) = scenario_model(scenario, faults, first)?;
     let clock = if faults.is_empty() {
         SectionClock::MeshPeriod
@@ -477,7 +503,12 @@ pub fn speed_study(
             ]
         }
     };
-    Ok((model, params, legs))
+    Ok(SpeedStudy {
+        model,
+        params,
+        legs,
+        warnings,
+    })
 }
 
 /// What an evolution study varies.
@@ -533,6 +564,7 @@ impl<'a> Evolution<'a> {
         values: &[f64],
         speed_rpm: f64,
     ) -> Result<Evolution<'a>> {
+        speed_warnings(scenario, &[speed_rpm])?;
         let (Some(&lo), Some(&hi)) = (values.first(), values.last()) else {
             return Err(
                 ScenarioError("values: the list is empty; give at least one value".into()).into(),

@@ -174,6 +174,7 @@ pub fn run(
         .into());
     }
     let pair = scenario.gear_pair()?;
+    crate::limits::check_speeds(scenario, &pair, &[speed_rpm])?;
     let healthy = mesh_stiffness(scenario, &[])?;
     let (fault, default_severities, description, named) =
         fault_model(kind, scenario, &pair, &healthy)?;

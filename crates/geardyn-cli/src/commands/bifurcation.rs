@@ -146,10 +146,14 @@ pub fn run(scenario: &Scenario, args: &BifurcationArgs) -> Result<()> {
         cancel: Some(interrupt_flag()),
     };
     let settings = args.study.settings();
-    let (model, params, legs) = args
+    let study = args
         .study
         .in_pool(|| speed_study(scenario, &faults, &speeds, mode, &settings, &hooks))??;
     bar.finish_and_clear();
+    for w in &study.warnings {
+        eprintln!("warning: {w}");
+    }
+    let (model, params, legs) = (study.model, study.params, study.legs);
     let out = &args.out;
     let view: Vec<Leg> = legs
         .iter()

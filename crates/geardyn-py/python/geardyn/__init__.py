@@ -28,7 +28,7 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _native
-from .errors import ComputationError, GeardynError, InputError, InternalError
+from .errors import ComputationError, GeardynError, GeardynWarning, InputError, InternalError
 from .faults import Crack, Fault, Spall, _fault_tables
 from .results import (
     BifurcationResult,
@@ -66,6 +66,7 @@ __all__ = [
     "InputError",
     "ComputationError",
     "InternalError",
+    "GeardynWarning",
     "__version__",
 ]
 

@@ -15,7 +15,7 @@ Every error geardyn raises derives from :class:`GeardynError`:
 
 from __future__ import annotations
 
-__all__ = ["GeardynError", "InputError", "ComputationError", "InternalError"]
+__all__ = ["GeardynError", "InputError", "ComputationError", "InternalError", "GeardynWarning"]
 
 
 class GeardynError(Exception):
@@ -32,3 +32,9 @@ class ComputationError(GeardynError, RuntimeError):
 
 class InternalError(GeardynError, RuntimeError):
     """A bug in geardyn (a caught Rust panic)."""
+
+
+class GeardynWarning(UserWarning):
+    """An input that is valid but outside real gears (a pitch-line speed past
+    turbo gears', a face width far from the module's proportions): the result
+    is computed, and the warning says what the model leaves out there."""
