@@ -291,6 +291,30 @@ fn stiffness<'py>(
     d.set_item("stiffness_n_per_m", vec1(py, c.values.clone()))?;
     d.set_item("pairs_in_contact", vec1(py, c.pairs_in_contact.clone()))?;
     d.set_item("largest_share", vec1(py, r.largest_share.clone()))?;
+    // Every pair's share, one row per angle, padded to the most pairs at
+    // any angle (tooth -1 and share NaN where fewer are in contact).
+    let width = r.shares.iter().map(Vec::len).max().unwrap_or(0);
+    let n = r.shares.len();
+    let (mut pt, mut gt, mut sh) = (
+        vec![-1i64; n * width],
+        vec![-1i64; n * width],
+        vec![f64::NAN; n * width],
+    );
+    for (i, row) in r.shares.iter().enumerate() {
+        for (j, &(p, g, s)) in row.iter().enumerate() {
+            pt[i * width + j] = p as i64;
+            gt[i * width + j] = g as i64;
+            sh[i * width + j] = s;
+        }
+    }
+    let int2 = |v: Vec<i64>| {
+        numpy::ndarray::Array2::from_shape_vec((n, width), v)
+            .map(|a| numpy::IntoPyArray::into_pyarray(a, py))
+            .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))
+    };
+    d.set_item("share_pinion_tooth", int2(pt)?)?;
+    d.set_item("share_gear_tooth", int2(gt)?)?;
+    d.set_item("pair_share", mat(py, n, width, sh)?)?;
     d.set_item("paper_n_per_m", vec1(py, r.paper.values.clone()))?;
     d.set_item(
         "healthy_n_per_m",

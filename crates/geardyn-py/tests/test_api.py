@@ -386,3 +386,17 @@ def test_a_pitch_line_speed_past_turbo_gears_warns() -> None:
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         assert geardyn.simulate(speed_rpm=5000).summary["warnings"] == []
+
+
+@pytest.mark.parametrize("model", ["paper", "coupled"])
+def test_load_shares_add_up_and_follow_the_teeth(model: str) -> None:
+    k = geardyn.stiffness(model=model)  # type: ignore[arg-type]
+    assert np.allclose(np.nansum(k.pair_share, axis=1), 1.0, atol=1e-9)
+    assert np.array_equal(np.nanmax(k.pair_share, axis=1), k.largest_share)
+    in_contact = (k.share_pinion_tooth >= 0).sum(axis=1)
+    assert np.array_equal(in_contact, k.pairs_in_contact)
+    # Pinion tooth 0 meshes with gear tooth 0 first; each tooth carries the
+    # load over the same number of samples (one tooth's contact window).
+    windows = [(k.share_pinion_tooth == t).sum() for t in range(29)]
+    assert max(windows) - min(windows) <= 1
+    assert sum(windows) == int(k.pairs_in_contact.sum())

@@ -64,6 +64,9 @@ pub struct StiffnessRun {
     /// model's, or for the paper model the share in proportion to the
     /// pairs' stiffness.
     pub largest_share: Vec<f64>,
+    /// Every tooth pair in contact at each angle, `(pinion tooth, gear
+    /// tooth, share of the load)`; the shares of an angle add up to 1.
+    pub shares: Vec<Vec<(u32, u32, f64)>>,
     /// Largest relative quadrature error estimate of the paper model.
     pub quadrature_error: f64,
     /// The JSON summary (keys in [`StiffnessRun::summary`]).
@@ -103,10 +106,10 @@ pub fn stiffness(scenario: &Scenario, faults: &[Fault]) -> Result<StiffnessRun> 
         FaultedMesh::new(&pair, &mesh, faults)?.compute()?
     };
     let model = scenario.stiffness.model;
-    let (curve, healthy, coupled, largest_share) = match model {
+    let (curve, healthy, coupled, shares) = match model {
         StiffnessModel::Paper => {
-            let shares = (0..paper.curve.len())
-                .map(|i| paper.shares(i).map(|(_, _, f)| f).fold(0.0, f64::max))
+            let shares: Vec<Vec<(u32, u32, f64)>> = (0..paper.curve.len())
+                .map(|i| paper.shares(i).collect())
                 .collect();
             (
                 paper.curve.clone(),
@@ -122,8 +125,13 @@ pub fn stiffness(scenario: &Scenario, faults: &[Fault]) -> Result<StiffnessRun> 
             } else {
                 Some(coupled_stiffness(scenario, &[])?.secant)
             };
-            let shares = (0..r.secant.len())
-                .map(|i| r.pairs(i).iter().map(|p| p.share).fold(0.0, f64::max))
+            let shares: Vec<Vec<(u32, u32, f64)>> = (0..r.secant.len())
+                .map(|i| {
+                    r.pairs(i)
+                        .iter()
+                        .map(|p| (p.pinion_tooth, p.gear_tooth, p.share))
+                        .collect()
+                })
                 .collect();
             (r.secant.clone(), healthy, Some(r), shares)
         }
@@ -181,8 +189,13 @@ pub fn stiffness(scenario: &Scenario, faults: &[Fault]) -> Result<StiffnessRun> 
         },
         "coupled": coupled_json,
     });
+    let largest_share = shares
+        .iter()
+        .map(|s| s.iter().map(|p| p.2).fold(0.0, f64::max))
+        .collect();
     Ok(StiffnessRun {
         model,
+        shares,
         curve,
         paper: paper.curve,
         healthy,

@@ -74,6 +74,13 @@ class StiffnessResult:
         Tooth pairs in contact at each sample.
     largest_share
         The largest load share of one tooth pair at each sample.
+    pair_share, share_pinion_tooth, share_gear_tooth
+        Every tooth pair in contact at each sample: ``samples x p`` arrays of
+        its load share (the row adds up to 1) and its pinion and gear tooth
+        indices (``p`` the most pairs in contact at any sample; share NaN and
+        tooth -1 where fewer are). The coupled model's shares are its load
+        sharing under the scenario's torque; the paper model's are the pairs'
+        stiffness over K (the pairs deflect together).
     paper_n_per_m
         The paper model's K with the same faults [N/m].
     healthy_n_per_m
@@ -91,6 +98,9 @@ class StiffnessResult:
     stiffness_n_per_m: FloatArray
     pairs_in_contact: npt.NDArray[np.uint8]
     largest_share: FloatArray
+    pair_share: FloatArray
+    share_pinion_tooth: npt.NDArray[np.int64]
+    share_gear_tooth: npt.NDArray[np.int64]
     paper_n_per_m: FloatArray
     healthy_n_per_m: Optional[FloatArray]
     tangent_n_per_m: Optional[FloatArray]
