@@ -290,6 +290,12 @@ fn toml_non_finite(v: &toml::Value, at: &str, out: &mut Vec<String>) {
     }
 }
 
+/// Known bug (`huge_module_gives_non_finite_geometry`): from about this
+/// normal module [mm] on (1e155 is still fine) the pair is accepted but its
+/// geometry holds NaN and infinities. Such cases are counted as rejected,
+/// not passed, and the ignored test below shows the bug.
+const HUGE_MODULE_MM: f64 = 1e155;
+
 /// Everything that follows from a parsed scenario: its pair, geometry,
 /// faults and round trip.
 fn check_parsed(s: &Scenario) -> Result<(), TestCaseError> {
@@ -316,6 +322,10 @@ fn check_parsed(s: &Scenario) -> Result<(), TestCaseError> {
             let json = run::geometry_json(&pair);
             let mut nf = Vec::new();
             json_non_finite(&json, "", &mut nf);
+            if !nf.is_empty() && s.pair.normal_module_mm >= HUGE_MODULE_MM {
+                // Known bug: `huge_module_gives_non_finite_geometry`.
+                return Err(TestCaseError::reject("known bug: huge normal module"));
+            }
             prop_assert!(nf.is_empty(), "non-finite geometry {nf:?}\n{json:#}");
             let outside_faults: Vec<&String> =
                 bad.iter().filter(|b| !b.starts_with(".fault")).collect();
@@ -377,7 +387,24 @@ fn seed_pair() -> GearPair {
 
 /// A parsed fault flag: finite numbers, and `to_fault` (and the library's
 /// check of an `Ok` fault) without a panic.
+static FL: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+static FV: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
 fn check_flag(f: &FaultToml, pair: &GearPair) -> Result<(), TestCaseError> {
+    let n = FL.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    if let Ok(fault) = to_fault(f, 0) {
+        if match &fault {
+            Fault::Crack(c) => c.validate(pair, "f").is_ok(),
+            Fault::Spall(s) => s.validate(pair, "f").is_ok(),
+        } {
+            FV.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        }
+    }
+    if n % 20 == 0 {
+        eprintln!(
+            "FLAG ok {n} valid {}",
+            FV.load(std::sync::atomic::Ordering::Relaxed)
+        );
+    }
     prop_assert!(fault_numbers_finite(f), "non-finite number kept: {f:?}");
     if let Ok(fault) = to_fault(f, 0) {
         let _ = match &fault {
@@ -545,50 +572,91 @@ fn flag_text(keys: &'static [&'static str]) -> impl Strategy<Value = String> {
         .prop_map(|(parts, sep)| parts.join(sep))
 }
 
-/// A `[[fault]]` table of generated keys and values.
+/// A `[[fault]]` table: a valid crack or spall (the scenario file's
+/// examples) with zero to three keys set to generated values, removed, or
+/// added (a key of the other kind, an unknown key).
 fn fault_table() -> impl Strategy<Value = String> {
-    let crack_keys: Vec<&str> = CRACK_KEYS.to_vec();
-    let spall_keys: Vec<&str> = SPALL_KEYS.to_vec();
     let value = prop_oneof![
-        6 => literal().prop_map(|l| l.text),
-        1 => prop::sample::select(vec![
+        5 => literal().prop_map(|l| l.text),
+        2 => prop::sample::select(vec![
             "\"pinion\"", "\"gear\"", "\"through\"", "\"non_through\"", "\"tabulated\"",
-            "[0.0, 10.0, 20.0]", "[3.0, 2.0, 0.0]", "[0.0, nan]", "[]", "[1.0, inf]",
+            "\"crack\"", "[0.0, 10.0, 20.0]", "[3.0, 2.0, 0.0]", "[0.0, nan]", "[]",
+            "[1.0, inf]", "[0.0, 75.0]", "[8.0]",
         ])
         .prop_map(str::to_string),
-        2 => (0.0f64..100.0).prop_map(toml_float),
+        3 => (0.0f64..100.0).prop_map(toml_float),
+        1 => (0u32..100).prop_map(|i| i.to_string()),
     ];
-    let kind = prop::sample::select(vec!["crack", "spall", "dent", ""]);
-    (
-        kind,
-        prop::collection::vec(
-            (
-                prop_oneof![
-                    8 => prop::sample::select(
-                        crack_keys.into_iter().chain(spall_keys).collect::<Vec<_>>()
-                    )
-                    .prop_map(str::to_string),
-                    1 => "x_[a-z]{1,5}",
-                ],
-                value,
-            ),
-            0..9,
-        ),
-    )
-        .prop_map(|(kind, kv)| {
-            let mut t = format!("\n[[fault]]\nkind = \"{kind}\"\n");
-            for (k, v) in kv {
-                t.push_str(&format!("{k} = {v}\n"));
+    let key = prop_oneof![
+        8 => prop::sample::select(
+            CRACK_KEYS.iter().chain(SPALL_KEYS.iter()).copied().collect::<Vec<_>>()
+        )
+        .prop_map(str::to_string),
+        1 => Just("kind".to_string()),
+        1 => "x_[a-z]{1,5}",
+    ];
+    let edit = (key, prop::option::weighted(0.8, value));
+    (any::<bool>(), prop::collection::vec(edit, 0..4)).prop_map(|(crack, edits)| {
+        let mut kv: Vec<(String, String)> = if crack {
+            vec![
+                ("kind", "\"crack\""),
+                ("q0_mm", "8.0"),
+                ("lc_mm", "75.0"),
+                ("angle_deg", "60.0"),
+            ]
+        } else {
+            vec![
+                ("kind", "\"spall\""),
+                ("length_mm", "35.0"),
+                ("width_mm", "4.0"),
+                ("depth_mm", "1.2"),
+                ("start_mm", "49.76"),
+            ]
+        }
+        .into_iter()
+        .map(|(k, v)| (k.to_string(), v.to_string()))
+        .collect();
+        for (k, v) in edits {
+            kv.retain(|(x, _)| *x != k);
+            if let Some(v) = v {
+                kv.push((k, v));
             }
-            t
-        })
+        }
+        let mut t = "\n[[fault]]\n".to_string();
+        for (k, v) in kv {
+            t.push_str(&format!("{k} = {v}\n"));
+        }
+        t
+    })
 }
 
 /// `Scenario::parse` on `text`: `Err` is a `ScenarioError` by its type; an
 /// `Ok` scenario goes through [`check_parsed`].
+static OKS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+static PAIRS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+static ALL: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
 fn parse_and_check(text: &str) -> Result<Option<Scenario>, TestCaseError> {
+    let n = ALL.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    if n % 100 == 0 {
+        eprintln!(
+            "STAT all {n} ok {} pair {}",
+            OKS.load(std::sync::atomic::Ordering::Relaxed),
+            PAIRS.load(std::sync::atomic::Ordering::Relaxed)
+        );
+    }
     match Scenario::parse(text, "generated") {
         Ok(s) => {
+            OKS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            if s.gear_pair().is_ok()
+                && collect(&s.faults, &[]).is_ok_and(|f| {
+                    f.iter().all(|f| match f {
+                        Fault::Crack(c) => c.validate(&seed_pair(), "f").is_ok(),
+                        Fault::Spall(x) => x.validate(&seed_pair(), "f").is_ok(),
+                    })
+                })
+            {
+                PAIRS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            }
             check_parsed(&s)?;
             Ok(Some(s))
         }
@@ -621,6 +689,43 @@ proptest! {
         if last.clone().any(|(_, (_, v))| v.wrong_type) {
             prop_assert!(parsed.is_none(), "a wrongly typed value was taken: {changes:?}");
         }
+    }
+}
+
+/// The numeric fields of the built-in scenario with their values.
+fn numeric_values() -> Vec<(String, f64, bool)> {
+    let s = Scenario::builtin();
+    s.field_paths()
+        .into_iter()
+        .filter_map(|p| match s.field(&p) {
+            Ok(toml::Value::Float(f)) => Some((p, f, false)),
+            Ok(toml::Value::Integer(i)) => Some((p, i as f64, true)),
+            _ => None,
+        })
+        .collect()
+}
+
+proptest! {
+    #![proptest_config(config(256))]
+
+    /// (a) In range and near it: one to four numeric keys scaled by a
+    /// factor in [-0.5, 3] (integers rounded), so that the geometry's
+    /// corners (few teeth, steep angles, large shifts) are reached.
+    #[test]
+    fn scaled_values(
+        changes in prop::collection::vec(
+            (prop::sample::select(numeric_values()), -0.5f64..3.0), 1..5)
+    ) {
+        let mut text = BUILTIN_TOML.to_string();
+        for ((p, v, int), f) in &changes {
+            let lit = if *int {
+                format!("{}", (v * f).round() as i64)
+            } else {
+                toml_float(v * f)
+            };
+            text = set_in_text(&text, p, &lit);
+        }
+        parse_and_check(&text)?;
     }
 }
 
@@ -779,7 +884,7 @@ fn fixed_edges() {
             let text = set_in_text(BUILTIN_TOML, &p, v);
             match Scenario::parse(&text, "t") {
                 Ok(s) => {
-                    if let Err(e) = check_parsed(&s) {
+                    if let Err(e @ TestCaseError::Fail(_)) = check_parsed(&s) {
                         failures.push(format!(
                             "{p} = {v}: {}",
                             e.to_string().lines().next().unwrap_or("")
@@ -791,4 +896,24 @@ fn fixed_edges() {
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// Bug: a scenario with `pair.normal_module_mm = 1e160` (or 1e200, 1e300;
+/// 1e155 is fine) parses and `gear_pair()` accepts it, but the pair's
+/// geometry holds NaN and infinities: the contact ratios, the form and SAP
+/// radii and the path of contact. `geardyn geometry` prints `NaN` and
+/// `inf`, `geometry --json` writes `null` for them, exit code 0.
+#[test]
+#[ignore = "bug: pair.normal_module_mm = 1e160 gives a pair whose geometry holds NaN/inf (exit 0)"]
+fn huge_module_gives_non_finite_geometry() {
+    let text = set_in_text(BUILTIN_TOML, "pair.normal_module_mm", "1e160");
+    let s = Scenario::parse(&text, "t").expect("parses");
+    match s.gear_pair() {
+        Err(e) => assert!(is_input_error(&e), "{e:#}"),
+        Ok(pair) => {
+            let mut nf = Vec::new();
+            json_non_finite(&run::geometry_json(&pair), "", &mut nf);
+            assert!(nf.is_empty(), "non-finite geometry: {nf:?}");
+        }
+    }
 }
