@@ -25,7 +25,6 @@ fig, ax = plt.subplots(figsize=(8, 4.5))
 models: tuple[tuple[Literal["paper", "coupled"], str], ...] = (("coupled", "-"), ("paper", "--"))
 for model, style in models:
     k = geardyn.stiffness(s, faults=[crack], model=model)
-    assert k.healthy_n_per_m is not None
     deg = np.degrees(k.angle_rad)
     ax.plot(deg, k.healthy_n_per_m / 1e9, style, color="0.6", label=f"{model}: healthy")
     ax.plot(deg, k.stiffness_n_per_m / 1e9, style, label=f"{model}: crack q0 = 8 mm")

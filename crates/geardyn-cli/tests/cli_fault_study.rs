@@ -89,12 +89,17 @@ fn stiffness_with_fault_flags_and_bad_flags() {
         ])
         .assert()
         .success();
-    let (_, rows) = read_csv(&out.join("stiffness_faults.csv"));
+    let (head, rows) = read_csv(&out.join("stiffness.csv"));
+    let col = |n: &str| head.iter().position(|h| h == n).unwrap();
+    let (healthy, faulty) = (col("healthy_n_per_m"), col("stiffness_n_per_m"));
     let s: Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
-    let mean = rows.iter().map(|r| r[2]).sum::<f64>() / rows.len() as f64;
+    let mean = rows.iter().map(|r| r[faulty]).sum::<f64>() / rows.len() as f64;
     assert!((mean / s["faulty_mean_n_per_m"].as_f64().unwrap() - 1.0).abs() < 1e-12);
-    assert!(rows.iter().all(|r| r[2] <= r[1]), "a crack never raises K");
+    assert!(
+        rows.iter().all(|r| r[faulty] <= r[healthy]),
+        "a crack never raises K"
+    );
     // A spall start that is not on the flank (the paper's 97.3 mm): exit 2
     // and the message names the key and the allowed range.
     let assert = Command::cargo_bin("geardyn")

@@ -55,14 +55,19 @@ fn coupled_model_outputs_name_it_and_agree() {
     for r in &rows {
         // STE times the secant stiffness is the load.
         assert!(
-            (r[col("loaded_ste_um")] * 1e-6 * r[col("secant_n_per_m")] / load - 1.0).abs() < 1e-9
+            (r[col("loaded_ste_um")] * 1e-6 * r[col("stiffness_n_per_m")] / load - 1.0).abs()
+                < 1e-9
         );
         assert!(r[col("largest_share")] > 0.0 && r[col("largest_share")] <= 1.0);
     }
     // The paper column is the paper model's own output.
     let paper_mean = s["paper_mean_n_per_m"].as_f64().unwrap();
     assert!((paper_mean / paper["mean_n_per_m"].as_f64().unwrap() - 1.0).abs() < 1e-12);
-    let mean: f64 = rows.iter().map(|r| r[col("secant_n_per_m")]).sum::<f64>() / 3600.0;
+    let mean: f64 = rows
+        .iter()
+        .map(|r| r[col("stiffness_n_per_m")])
+        .sum::<f64>()
+        / 3600.0;
     assert!((mean / s["secant"]["mean_n_per_m"].as_f64().unwrap() - 1.0).abs() < 1e-12);
     // A crack lowers the coupled stiffness somewhere and nowhere raises it.
     let (_, cracked) = run(
@@ -77,11 +82,11 @@ fn coupled_model_outputs_name_it_and_agree() {
     let drop = rows
         .iter()
         .zip(&kc)
-        .map(|(r, k)| 1.0 - k / r[col("secant_n_per_m")])
+        .map(|(r, k)| 1.0 - k / r[col("stiffness_n_per_m")])
         .fold(f64::MIN, f64::max);
     assert!(drop > 0.005, "{drop}");
     assert!(rows
         .iter()
         .zip(&kc)
-        .all(|(r, k)| *k <= r[col("secant_n_per_m")] * (1.0 + 1e-9)));
+        .all(|(r, k)| *k <= r[col("stiffness_n_per_m")] * (1.0 + 1e-9)));
 }

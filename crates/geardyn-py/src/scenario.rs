@@ -316,21 +316,21 @@ fn stiffness<'py>(
     d.set_item("share_gear_tooth", int2(gt)?)?;
     d.set_item("pair_share", mat(py, n, width, sh)?)?;
     d.set_item("paper_n_per_m", vec1(py, r.paper.values.clone()))?;
-    d.set_item(
-        "healthy_n_per_m",
-        r.healthy.as_ref().map(|h| vec1(py, h.values.clone())),
-    )?;
-    d.set_item(
-        "tangent_n_per_m",
-        r.coupled
-            .as_ref()
-            .map(|c| vec1(py, c.tangent.values.clone())),
-    )?;
+    d.set_item("healthy_n_per_m", vec1(py, r.healthy_values.clone()))?;
+    d.set_item("reduction_pct", vec1(py, r.reduction_pct.clone()))?;
+    d.set_item("tangent_n_per_m", vec1(py, r.tangent.clone()))?;
     d.set_item(
         "loaded_ste_um",
-        r.coupled
-            .as_ref()
-            .map(|c| vec1(py, c.transmission_error.iter().map(|e| e * 1e6).collect())),
+        vec1(py, r.loaded_ste.iter().map(|e| e * 1e6).collect()),
+    )?;
+    let mut table = Vec::with_capacity(c.len() * run::STIFFNESS_COLUMNS.len());
+    for i in 0..c.len() {
+        table.extend_from_slice(&r.row(i));
+    }
+    d.set_item("columns", run::STIFFNESS_COLUMNS.to_vec())?;
+    d.set_item(
+        "table",
+        mat(py, c.len(), run::STIFFNESS_COLUMNS.len(), table)?,
     )?;
     d.set_item(
         "summary",

@@ -63,6 +63,9 @@ def test_stiffness_paper_model_equals_cli(cli: CliRunner, tmp_path: Path) -> Non
     assert same_bits(k.angle_rad, floats(c["pinion_angle_rad"]))
     assert same_bits(k.stiffness_n_per_m, floats(c["stiffness_n_per_m"]))
     assert k.pairs_in_contact.tolist() == [int(v) for v in c["pairs_in_contact"]]
+    assert same_bits(k.tangent_n_per_m, floats(c["tangent_n_per_m"]))
+    assert same_bits(k.loaded_ste_um, floats(c["loaded_ste_um"]))
+    assert same_bits(k.largest_share, floats(c["largest_share"]))
     assert k.summary == read_json(tmp_path / "summary.json")
 
 
@@ -73,29 +76,32 @@ def test_stiffness_coupled_model_equals_cli(
     c = read_csv(tmp_path / "stiffness.csv")
     k = geardyn.stiffness(model="coupled")
     assert k.model == "coupled"
-    assert same_bits(k.stiffness_n_per_m, floats(c["secant_n_per_m"]))
-    assert k.tangent_n_per_m is not None and same_bits(
-        k.tangent_n_per_m, floats(c["tangent_n_per_m"])
-    )
-    assert k.loaded_ste_um is not None and same_bits(k.loaded_ste_um, floats(c["loaded_ste_um"]))
+    assert same_bits(k.stiffness_n_per_m, floats(c["stiffness_n_per_m"]))
+    assert same_bits(k.tangent_n_per_m, floats(c["tangent_n_per_m"]))
+    assert same_bits(k.loaded_ste_um, floats(c["loaded_ste_um"]))
     assert same_bits(k.paper_n_per_m, floats(c["paper_n_per_m"]))
     assert same_bits(k.largest_share, floats(c["largest_share"]))
     cli_summary = read_json(tmp_path / "summary.json")
     for key, value in k.summary.items():
         assert cli_summary[key] == value, key
-    # The summary has the same keys for both models.
+    # The summary has the same keys for both models, and the table the
+    # same columns with and without faults.
     assert set(k.summary) == set(geardyn.stiffness().summary)
+    assert (
+        list(c)
+        == k.columns
+        == geardyn.stiffness(faults=[geardyn.Crack(q0_mm=4, lc_mm=75, angle_deg=60)]).columns
+    )
 
 
 def test_stiffness_with_a_crack_equals_cli(cli: CliRunner, tmp_path: Path) -> None:
     crack = geardyn.Crack(q0_mm=8, qe_mm=0, lc_mm=75, angle_deg=60)
     cli("stiffness", "--crack", "q0_mm=8,qe_mm=0,lc_mm=75,angle_deg=60", "--out", str(tmp_path))
-    c = read_csv(tmp_path / "stiffness_faults.csv")
+    c = read_csv(tmp_path / "stiffness.csv")
     k = geardyn.stiffness(faults=[crack])
-    assert same_bits(k.stiffness_n_per_m, floats(c["faulty_n_per_m"]))
-    assert k.healthy_n_per_m is not None and same_bits(
-        k.healthy_n_per_m, floats(c["healthy_n_per_m"])
-    )
+    assert same_bits(k.stiffness_n_per_m, floats(c["stiffness_n_per_m"]))
+    assert same_bits(k.reduction_pct, floats(c["reduction_pct"]))
+    assert same_bits(k.healthy_n_per_m, floats(c["healthy_n_per_m"]))
     s = read_json(tmp_path / "summary.json")
     assert s["mean_n_per_m"] == k.mean_n_per_m and s["faults"] == 1 == k.summary["faults"]
 

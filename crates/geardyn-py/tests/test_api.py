@@ -137,7 +137,6 @@ def test_faults_out_of_range_for_the_pair_are_input_errors() -> None:
 def test_a_crack_lowers_the_stiffness_where_its_tooth_meshes() -> None:
     healthy = geardyn.stiffness()
     k = geardyn.stiffness(faults=[geardyn.Crack(angle_deg=60, q0_mm=8, lc_mm=75)])
-    assert k.healthy_n_per_m is not None
     assert np.array_equal(k.healthy_n_per_m, healthy.stiffness_n_per_m)
     assert np.all(k.stiffness_n_per_m <= k.healthy_n_per_m * (1 + 1e-12))
     assert k.stiffness_n_per_m.min() < 0.99 * healthy.stiffness_n_per_m.min()
@@ -294,7 +293,14 @@ def test_arrays_are_numpy_arrays_with_units_and_convert_to_pandas() -> None:
     assert k.pairs_in_contact.dtype == np.uint8
     df = k.to_pandas()
     assert isinstance(df, pd.DataFrame) and len(df) == len(k.angle_rad)
-    assert "tangent_n_per_m" not in df  # paper model
+    assert list(df.columns) == k.columns
+    # The paper model is linear: its tangent stiffness is K and its loaded
+    # STE the load over K.
+    assert np.array_equal(k.tangent_n_per_m, k.stiffness_n_per_m)
+    # W = T2 / r_b2 along the line of action (the built-in load: 3500 N m on the gear).
+    s = geardyn.Scenario.builtin()
+    w = s["load.torque_nm"] / (geardyn.geometry(s)["gear"]["base_radius_mm"] * 1e-3)
+    assert np.allclose(k.loaded_ste_um * 1e-6 * k.stiffness_n_per_m, w, rtol=1e-9)
     r = geardyn.simulate(speed_rpm=3000)
     assert list(r.to_pandas().columns) == r.columns and r.table.shape == (len(r.time_s), 12)
     b = geardyn.bifurcation(speeds=[3000.0, 3100.0], mode="continuation", points=40, exponent=False)

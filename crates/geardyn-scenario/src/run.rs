@@ -69,6 +69,19 @@ pub struct StiffnessRun {
     pub shares: Vec<Vec<(u32, u32, f64)>>,
     /// Largest relative quadrature error estimate of the paper model.
     pub quadrature_error: f64,
+    /// The stiffness without the faults at each angle (`curve`'s values
+    /// when there are none) [N/m].
+    pub healthy_values: Vec<f64>,
+    /// The reduction `P = 100 (K_healthy - K) / K_healthy` [%] at each angle.
+    pub reduction_pct: Vec<f64>,
+    /// The tangent stiffness `dW / d(approach)` [N/m]: the coupled model's,
+    /// or `curve` itself for the paper model (linear: its K does not depend
+    /// on the load).
+    pub tangent: Vec<f64>,
+    /// The loaded static transmission error [m]: the approach along the line
+    /// of action under the scenario's load `W` (the coupled model's, or
+    /// `W / K` for the linear paper model).
+    pub loaded_ste: Vec<f64>,
     /// The JSON summary (keys in [`StiffnessRun::summary`]).
     pub summary: Value,
 }
@@ -193,6 +206,21 @@ pub fn stiffness(scenario: &Scenario, faults: &[Fault]) -> Result<StiffnessRun> 
         .iter()
         .map(|s| s.iter().map(|p| p.2).fold(0.0, f64::max))
         .collect();
+    let healthy_values = healthy
+        .as_ref()
+        .map_or_else(|| curve.values.clone(), |h| h.values.clone());
+    let reduction_pct = match &healthy {
+        Some(h) => geardyn::faults::StiffnessReduction::new(h, &curve)?.percent,
+        None => vec![0.0; curve.len()],
+    };
+    let load = t1 / pair.pinion.base_radius;
+    let (tangent, loaded_ste) = match &coupled {
+        Some(r) => (r.tangent.values.clone(), r.transmission_error.clone()),
+        None => (
+            curve.values.clone(),
+            curve.values.iter().map(|k| load / k).collect(),
+        ),
+    };
     Ok(StiffnessRun {
         model,
         shares,
@@ -202,8 +230,44 @@ pub fn stiffness(scenario: &Scenario, faults: &[Fault]) -> Result<StiffnessRun> 
         coupled,
         largest_share,
         quadrature_error: paper.quadrature_error,
+        healthy_values,
+        reduction_pct,
+        tangent,
+        loaded_ste,
         summary,
     })
+}
+
+/// Columns of the stiffness table (`geardyn stiffness`'s `stiffness.csv`),
+/// the same for both models, with and without faults.
+pub const STIFFNESS_COLUMNS: [&str; 9] = [
+    "pinion_angle_rad",
+    "stiffness_n_per_m",
+    "healthy_n_per_m",
+    "reduction_pct",
+    "paper_n_per_m",
+    "tangent_n_per_m",
+    "loaded_ste_um",
+    "pairs_in_contact",
+    "largest_share",
+];
+
+impl StiffnessRun {
+    /// Row `i` of the table ([`STIFFNESS_COLUMNS`]; `pairs_in_contact` as a
+    /// number).
+    pub fn row(&self, i: usize) -> [f64; 9] {
+        [
+            self.curve.angle(i),
+            self.curve.values[i],
+            self.healthy_values[i],
+            self.reduction_pct[i],
+            self.paper.values[i],
+            self.tangent[i],
+            self.loaded_ste[i] * 1e6,
+            f64::from(self.curve.pairs_in_contact[i]),
+            self.largest_share[i],
+        ]
+    }
 }
 
 /// The mesh stiffness over one revolution of the scenario's pair with

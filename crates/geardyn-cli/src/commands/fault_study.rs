@@ -283,7 +283,8 @@ fn write_study(s: &FaultStudy, out: &Path) -> Result<()> {
 /// `geardyn stiffness` with faults: the scenario's `[[fault]]` tables and
 /// the `--crack` / `--spall` flag values. Without any fault this is
 /// [`crate::commands::stiffness::run`]. With faults it writes
-/// `stiffness_faults.csv` (angle, healthy K, faulty K, P), `summary.json`
+/// `stiffness.csv` (the shared table, with the healthy K and the
+/// reduction P), `summary.json`
 /// (the faults, crack percentages, mean K of both, largest P and where)
 /// and the plot `stiffness_faults` (K of both over the affected angles).
 pub fn run_stiffness(
@@ -307,23 +308,7 @@ pub fn run_stiffness(
         .expect("a run with faults has the healthy stiffness");
     let faulty = &run;
     let reduction = geardyn::faults::StiffnessReduction::new(&healthy, &faulty.curve)?;
-    let mut csv = Csv::new(&[
-        "pinion_angle_rad",
-        "healthy_n_per_m",
-        "faulty_n_per_m",
-        "reduction_pct",
-        "pairs_in_contact",
-    ]);
-    for i in 0..healthy.len() {
-        csv.row(&[
-            num(healthy.angle(i)),
-            num(healthy.values[i]),
-            num(faulty.curve.values[i]),
-            num(reduction.percent[i]),
-            faulty.curve.pairs_in_contact[i].to_string(),
-        ]);
-    }
-    csv.write(&out.join("stiffness_faults.csv"))?;
+    crate::commands::stiffness::write_table(&run, out)?;
     let faults_json: Vec<Value> = faults
         .iter()
         .map(|f| {

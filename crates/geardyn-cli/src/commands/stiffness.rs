@@ -77,6 +77,20 @@ pub fn stiffness_figure(c: &MeshStiffness, a: f64, b: f64, title: &str) -> Figur
     fig
 }
 
+/// Writes `stiffness.csv`: the columns of
+/// [`geardyn_scenario::run::STIFFNESS_COLUMNS`], the same for both models,
+/// with and without faults.
+pub fn write_table(run: &geardyn_scenario::run::StiffnessRun, out: &Path) -> Result<()> {
+    let mut csv = Csv::new(&geardyn_scenario::run::STIFFNESS_COLUMNS);
+    for i in 0..run.curve.len() {
+        let row = run.row(i);
+        let mut cells: Vec<String> = row.iter().map(|v| num(*v)).collect();
+        cells[7] = run.curve.pairs_in_contact[i].to_string();
+        csv.row(&cells);
+    }
+    csv.write(&out.join("stiffness.csv"))
+}
+
 /// Runs the command: writes `stiffness.csv`, `summary.json` (the keys of
 /// [`geardyn_scenario::run::stiffness`], the same for both models) and the
 /// plots to `out`.
@@ -87,15 +101,7 @@ pub fn run(scenario: &Scenario, out: &Path) -> Result<()> {
     let pair = scenario.gear_pair()?;
     let run = geardyn_scenario::run::stiffness(scenario, &[])?;
     let c = &run.curve;
-    let mut csv = Csv::new(&["pinion_angle_rad", "stiffness_n_per_m", "pairs_in_contact"]);
-    for i in 0..c.len() {
-        csv.row(&[
-            num(c.angle(i)),
-            num(c.values[i]),
-            c.pairs_in_contact[i].to_string(),
-        ]);
-    }
-    csv.write(&out.join("stiffness.csv"))?;
+    write_table(&run, out)?;
     write_atomic(
         &out.join("summary.json"),
         serde_json::to_string_pretty(&run.summary)?.as_bytes(),

@@ -10,12 +10,13 @@ use anyhow::Result;
 use geardyn::faults::Fault;
 use serde_json::json;
 
-use crate::output::{num, write_atomic, Csv};
+use crate::output::write_atomic;
 use crate::plot::{Figure, Series};
 use crate::scenario::Scenario;
 
-/// Writes `stiffness.csv` (secant and tangent K, loaded STE, the paper
-/// model's K, pairs in contact and the largest pair share), `summary.json`
+/// Writes `stiffness.csv` (the shared table: the secant K as
+/// `stiffness_n_per_m`, the tangent K, loaded STE, the paper model's K,
+/// pairs in contact and the largest pair share), `summary.json`
 /// and the plots to `out`.
 pub fn run(scenario: &Scenario, faults: &[Fault], out: &Path) -> Result<()> {
     let pair = scenario.gear_pair()?;
@@ -27,28 +28,7 @@ pub fn run(scenario: &Scenario, faults: &[Fault], out: &Path) -> Result<()> {
         .as_ref()
         .expect("the coupled model's run has its coupled result");
     let paper = &shared.paper;
-    let mut csv = Csv::new(&[
-        "pinion_angle_rad",
-        "secant_n_per_m",
-        "tangent_n_per_m",
-        "loaded_ste_um",
-        "paper_n_per_m",
-        "pairs_in_contact",
-        "largest_share",
-    ]);
-    for i in 0..r.secant.len() {
-        let largest = r.pairs(i).iter().map(|p| p.share).fold(0.0, f64::max);
-        csv.row(&[
-            num(r.secant.angle(i)),
-            num(r.secant.values[i]),
-            num(r.tangent.values[i]),
-            num(r.transmission_error[i] * 1e6),
-            num(paper.values[i]),
-            r.secant.pairs_in_contact[i].to_string(),
-            num(largest),
-        ]);
-    }
-    csv.write(&out.join("stiffness.csv"))?;
+    crate::commands::stiffness::write_table(&shared, out)?;
     let ste = &r.transmission_error;
     let ste_max = ste.iter().copied().fold(f64::MIN, f64::max);
     let ste_min = ste.iter().copied().fold(f64::MAX, f64::min);

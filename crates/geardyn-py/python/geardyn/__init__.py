@@ -135,6 +135,7 @@ def stiffness(
         s = s.replace(**{"stiffness.model": model})
     d = _native.stiffness(s._native, _fault_tables(faults))
     d["summary"] = json.loads(d["summary"])
+    d["columns"] = list(d["columns"])
     return StiffnessResult(**d)
 
 

@@ -63,6 +63,10 @@ class Profile:
 class StiffnessResult:
     """The mesh stiffness over one pinion revolution.
 
+    Every array has one entry per sample; the same attributes exist for both
+    models, with and without faults (the columns of ``geardyn stiffness``'s
+    ``stiffness.csv``, :attr:`table`).
+
     Attributes
     ----------
     angle_rad
@@ -70,6 +74,18 @@ class StiffnessResult:
     stiffness_n_per_m
         The mesh stiffness the dynamics uses [N/m]: the paper model's K, or
         the coupled model's secant stiffness under the scenario's torque.
+    healthy_n_per_m, reduction_pct
+        The same model's K without the faults [N/m] and the reduction
+        ``100 (K_healthy - K) / K_healthy`` [%] (K and 0 without faults).
+    paper_n_per_m
+        The paper model's K with the same faults [N/m].
+    tangent_n_per_m
+        The tangent stiffness [N/m]: the coupled model's, or K for the paper
+        model (linear: its K does not depend on the load).
+    loaded_ste_um
+        The loaded static transmission error [um]: the approach along the
+        line of action under the scenario's load W (``W / K`` for the paper
+        model).
     pairs_in_contact
         Tooth pairs in contact at each sample.
     largest_share
@@ -81,13 +97,8 @@ class StiffnessResult:
         tooth -1 where fewer are). The coupled model's shares are its load
         sharing under the scenario's torque; the paper model's are the pairs'
         stiffness over K (the pairs deflect together).
-    paper_n_per_m
-        The paper model's K with the same faults [N/m].
-    healthy_n_per_m
-        The same model's K without the faults (``None`` without faults).
-    tangent_n_per_m, loaded_ste_um
-        Coupled model only: the tangent stiffness [N/m] and the loaded static
-        transmission error [um] (``None`` for the paper model).
+    table, columns
+        ``samples x 9``: the columns of ``stiffness.csv``.
     summary
         The keys of ``geardyn stiffness``'s ``summary.json`` (the same for
         both models): ``model``, ``mean_n_per_m``, ``min_n_per_m``,
@@ -96,15 +107,18 @@ class StiffnessResult:
 
     angle_rad: FloatArray
     stiffness_n_per_m: FloatArray
+    healthy_n_per_m: FloatArray
+    reduction_pct: FloatArray
+    paper_n_per_m: FloatArray
+    tangent_n_per_m: FloatArray
+    loaded_ste_um: FloatArray
     pairs_in_contact: npt.NDArray[np.uint8]
     largest_share: FloatArray
     pair_share: FloatArray
     share_pinion_tooth: npt.NDArray[np.int64]
     share_gear_tooth: npt.NDArray[np.int64]
-    paper_n_per_m: FloatArray
-    healthy_n_per_m: Optional[FloatArray]
-    tangent_n_per_m: Optional[FloatArray]
-    loaded_ste_um: Optional[FloatArray]
+    table: FloatArray
+    columns: List[str]
     summary: Dict[str, Any]
 
     @property
@@ -123,19 +137,10 @@ class StiffnessResult:
         return dict(self.summary["iso6336"])
 
     def to_pandas(self) -> "pandas.DataFrame":
-        """One row per sample; optional columns only where present."""
-        cols: Dict[str, Any] = {
-            "pinion_angle_rad": self.angle_rad,
-            "stiffness_n_per_m": self.stiffness_n_per_m,
-            "pairs_in_contact": self.pairs_in_contact,
-            "largest_share": self.largest_share,
-            "paper_n_per_m": self.paper_n_per_m,
-        }
-        for name in ("healthy_n_per_m", "tangent_n_per_m", "loaded_ste_um"):
-            v = getattr(self, name)
-            if v is not None:
-                cols[name] = v
-        return _pandas().DataFrame(cols)
+        """The table of ``stiffness.csv``, one row per sample."""
+        df = _pandas().DataFrame(self.table, columns=self.columns)
+        df["pairs_in_contact"] = self.pairs_in_contact
+        return df
 
 
 @dataclass(frozen=True)
