@@ -92,10 +92,16 @@ fn bifurcation_files_are_identical_on_one_and_two_threads() {
     assert_eq!(csv.lines().count(), 8);
     let sec = std::fs::read_to_string(a.join("section.csv")).unwrap();
     assert_eq!(sec.lines().count(), 1 + 7 * 64);
+    let head: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let mut unique = head.clone();
+    unique.sort_unstable();
+    unique.dedup();
+    assert_eq!(unique.len(), head.len(), "a column twice: {head:?}");
+    let col = |n: &str| head.iter().position(|h| *h == n).unwrap();
     for (row, c) in csv.lines().skip(1).zip(cases) {
         let f: Vec<&str> = row.split(',').collect();
-        assert_eq!(f[3], c["label"].as_str().unwrap());
-        let fmin: f64 = f[8].parse().unwrap();
+        assert_eq!(f[col("label")], c["label"].as_str().unwrap());
+        let fmin: f64 = f[col("mesh_force_min_n")].parse().unwrap();
         assert_eq!(fmin, c["mesh_force_min_n"].as_f64().unwrap());
     }
 }

@@ -221,6 +221,11 @@ mod tests {
             "{e}"
         );
         let e = s.with_field("pair", 1.0).unwrap_err().0;
+        assert!(e.contains("`pair` is not a number"), "{e}");
+        let e = s
+            .with_fields(&[("pair".into(), Some(toml::Value::Float(1.0)))])
+            .unwrap_err()
+            .0;
         assert!(e.contains("table"), "{e}");
         let e = s.with_field("load.torque_nm", f64::NAN).unwrap_err().0;
         assert!(e.contains("load.torque_nm") && e.contains("finite"), "{e}");

@@ -106,10 +106,10 @@ mod tests {
 
     #[test]
     fn burst_speed_is_the_thin_ring_closed_form() {
-        // rho v^2 = sigma for steel (7850 kg/m^3) at 2 GPa: 504.8 m/s.
+        // rho v^2 = sigma for steel (7850 kg/m^3) at 2 GPa: 504.75 m/s.
         let v = burst_speed_m_s(7850.0);
         assert!((7850.0 * v * v - RIM_STRENGTH_PA).abs() < 1e-3);
-        assert!((v - 504.766).abs() < 1e-3, "{v}");
+        assert!((v - 504.754).abs() < 1e-3, "{v}");
     }
 
     #[test]
