@@ -155,6 +155,7 @@ def test_a_crack_lowers_the_stiffness_where_its_tooth_meshes() -> None:
         (lambda: geardyn.bifurcation(speeds=[3000.0], mode="sideways"), "mode"),  # type: ignore[arg-type]
         (lambda: geardyn.bifurcation(speeds=[3000.0], clock="hourly"), "clock"),  # type: ignore[arg-type]
         (lambda: geardyn.bifurcation(speeds=[]), "speeds"),
+        (lambda: geardyn.bifurcation(speeds=[3000.0], points=10), "at least 20 section points"),
         (lambda: geardyn.bifurcation(speeds=[3000.0], progress=3), "progress"),
         (lambda: geardyn.evolve(None, "dynamics.nope", [1.0], 3000), "nope"),
         (lambda: geardyn.evolve(None, "dynamics.te_projection", [1.0], 3000), "not a number"),

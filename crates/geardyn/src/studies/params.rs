@@ -93,6 +93,19 @@ impl StudyParams {
         if self.points == 0 {
             return Err(Error::invalid("points", 0, "at least one section point"));
         }
+        // The exponent is averaged over one renormalisation interval per
+        // section point, with a batch-means error over `blocks` blocks.
+        let min_points = 2 * self.exponent_options.blocks;
+        if self.exponent && self.points < min_points {
+            return Err(Error::invalid(
+                "points",
+                self.points,
+                format!(
+                    "at least {min_points} section points when the Lyapunov exponent is computed (twice its {} error blocks), or skip the exponent",
+                    self.exponent_options.blocks
+                ),
+            ));
+        }
         if self.sample_stride == 0 {
             return Err(Error::invalid(
                 "sample_stride",
