@@ -95,7 +95,7 @@ fn stiffness_with_fault_flags_and_bad_flags() {
     let s: Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     let mean = rows.iter().map(|r| r[faulty]).sum::<f64>() / rows.len() as f64;
-    assert!((mean / s["faulty_mean_n_per_m"].as_f64().unwrap() - 1.0).abs() < 1e-12);
+    assert!((mean / s["mean_n_per_m"].as_f64().unwrap() - 1.0).abs() < 1e-12);
     assert!(
         rows.iter().all(|r| r[faulty] <= r[healthy]),
         "a crack never raises K"

@@ -68,7 +68,7 @@ fn coupled_model_outputs_name_it_and_agree() {
         .map(|r| r[col("stiffness_n_per_m")])
         .sum::<f64>()
         / 3600.0;
-    assert!((mean / s["secant"]["mean_n_per_m"].as_f64().unwrap() - 1.0).abs() < 1e-12);
+    assert!((mean / s["mean_n_per_m"].as_f64().unwrap() - 1.0).abs() < 1e-12);
     // A crack lowers the coupled stiffness somewhere and nowhere raises it.
     let (_, cracked) = run(
         Some(&coupled_scenario()),

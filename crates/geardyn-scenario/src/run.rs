@@ -98,15 +98,19 @@ fn fit_json(e: Option<&FitError>) -> Value {
 /// Runs both stiffness models as the scenario asks.
 ///
 /// The summary has the same keys for both models:
-/// `model` (`"paper"` or `"coupled"`), `model_description`, `faults`,
+/// `model` (`"paper"` or `"coupled"`), `model_description`, `faults` (their
+/// number), `fault_list` (each in SI units with its crack percentage),
+/// `load_n` (the load along the line of action, `T1 / r_b1`),
 /// `mean_n_per_m`, `min_n_per_m`, `max_n_per_m` (of the K the dynamics
 /// uses), `samples_per_revolution`, `pairs_in_contact_min`/`_max`,
 /// `paper_mean_n_per_m`, `healthy_mean_n_per_m` (null without faults),
+/// `max_reduction_pct`, `max_reduction_angle_rad` (the faults' largest
+/// reduction of K and where; 0 at the first angle without faults),
 /// `quadrature_error_estimate`, `params`, `iso6336` (ISO 6336-1 Method B
 /// at the scenario's pinion torque, with `ratio_mean_to_c_gamma_alpha`),
 /// `fit` (the linear and Fourier fits' errors at the samples and, for the
 /// paper model, between them; null where not computed) and `coupled`
-/// (`load_n`, `tangent` and `loaded_ste_um` statistics,
+/// (`tangent` and `loaded_ste_um` statistics,
 /// `max_newton_iterations`, `coupled_params`; null for the paper model).
 pub fn stiffness(scenario: &Scenario, faults: &[Fault]) -> Result<StiffnessRun> {
     let pair = scenario.gear_pair()?;
@@ -164,43 +168,11 @@ pub fn stiffness(scenario: &Scenario, faults: &[Fault]) -> Result<StiffnessRun> 
         let ste_max = ste.iter().copied().fold(f64::MIN, f64::max);
         let ste_min = ste.iter().copied().fold(f64::MAX, f64::min);
         json!({
-            "load_n": r.load,
             "tangent": { "mean_n_per_m": r.tangent.mean(), "min_n_per_m": r.tangent.min(), "max_n_per_m": r.tangent.max() },
             "loaded_ste_um": { "mean": 1e6 * ste.iter().sum::<f64>() / ste.len() as f64, "peak_to_peak": 1e6 * (ste_max - ste_min) },
             "max_newton_iterations": r.max_iterations,
             "coupled_params": scenario.stiffness.coupled_params(),
         })
-    });
-    let summary = json!({
-        "model": model.name(),
-        "model_description": match model { StiffnessModel::Paper => PAPER_MODEL, StiffnessModel::Coupled => COUPLED_MODEL },
-        "faults": faults.len(),
-        "mean_n_per_m": curve.mean(),
-        "min_n_per_m": curve.min(),
-        "max_n_per_m": curve.max(),
-        "samples_per_revolution": curve.len(),
-        "pairs_in_contact_min": curve.pairs_in_contact.iter().min(),
-        "pairs_in_contact_max": curve.pairs_in_contact.iter().max(),
-        "paper_mean_n_per_m": paper.curve.mean(),
-        "healthy_mean_n_per_m": healthy.as_ref().map(|h| h.mean()),
-        "quadrature_error_estimate": paper.quadrature_error,
-        "params": params,
-        "iso6336": {
-            "c_prime_th": iso.c_prime_th,
-            "c_prime": iso.c_prime,
-            "c_gamma_alpha": iso.c_gamma_alpha,
-            "c_gamma_beta": iso.c_gamma_beta,
-            "units": "N/(mm um)",
-            "c_gamma_alpha_n_per_m": iso.c_gamma_alpha_n_per_m,
-            "c_gamma_beta_n_per_m": iso.c_gamma_beta_n_per_m,
-            "ratio_mean_to_c_gamma_alpha": curve.mean() / iso.c_gamma_alpha_n_per_m,
-        },
-        "fit": {
-            "mesh_harmonics": fits.mesh_harmonics,
-            "linear": { "at_samples": fit_json(Some(&fits.linear_at_samples)), "between_samples": fit_json(between.then_some(&fits.linear_between)) },
-            "fourier": { "at_samples": fit_json(Some(&fits.fourier_at_samples)), "between_samples": fit_json(between.then_some(&fits.fourier_between)) },
-        },
-        "coupled": coupled_json,
     });
     let largest_share = shares
         .iter()
@@ -221,6 +193,58 @@ pub fn stiffness(scenario: &Scenario, faults: &[Fault]) -> Result<StiffnessRun> 
             curve.values.iter().map(|k| load / k).collect(),
         ),
     };
+    let (max_i, max_reduction) = reduction_pct
+        .iter()
+        .copied()
+        .enumerate()
+        .fold((0, f64::MIN), |m, (i, v)| if v > m.1 { (i, v) } else { m });
+    let fault_list: Vec<Value> = faults
+        .iter()
+        .map(|f| {
+            json!({
+                "fault_si": serde_json::to_value(f).unwrap_or(Value::Null),
+                "crack_percentage": match f {
+                    Fault::Crack(c) => Some(c.percentage(&pair)),
+                    Fault::Spall(_) => None,
+                },
+            })
+        })
+        .collect();
+    let summary = json!({
+        "model": model.name(),
+        "model_description": match model { StiffnessModel::Paper => PAPER_MODEL, StiffnessModel::Coupled => COUPLED_MODEL },
+        "faults": faults.len(),
+        "fault_list": fault_list,
+        "load_n": load,
+        "mean_n_per_m": curve.mean(),
+        "min_n_per_m": curve.min(),
+        "max_n_per_m": curve.max(),
+        "samples_per_revolution": curve.len(),
+        "pairs_in_contact_min": curve.pairs_in_contact.iter().min(),
+        "pairs_in_contact_max": curve.pairs_in_contact.iter().max(),
+        "paper_mean_n_per_m": paper.curve.mean(),
+        "healthy_mean_n_per_m": healthy.as_ref().map(|h| h.mean()),
+        "max_reduction_pct": max_reduction,
+        "max_reduction_angle_rad": curve.angle(max_i),
+        "quadrature_error_estimate": paper.quadrature_error,
+        "params": params,
+        "iso6336": {
+            "c_prime_th": iso.c_prime_th,
+            "c_prime": iso.c_prime,
+            "c_gamma_alpha": iso.c_gamma_alpha,
+            "c_gamma_beta": iso.c_gamma_beta,
+            "units": "N/(mm um)",
+            "c_gamma_alpha_n_per_m": iso.c_gamma_alpha_n_per_m,
+            "c_gamma_beta_n_per_m": iso.c_gamma_beta_n_per_m,
+            "ratio_mean_to_c_gamma_alpha": curve.mean() / iso.c_gamma_alpha_n_per_m,
+        },
+        "fit": {
+            "mesh_harmonics": fits.mesh_harmonics,
+            "linear": { "at_samples": fit_json(Some(&fits.linear_at_samples)), "between_samples": fit_json(between.then_some(&fits.linear_between)) },
+            "fourier": { "at_samples": fit_json(Some(&fits.fourier_at_samples)), "between_samples": fit_json(between.then_some(&fits.fourier_between)) },
+        },
+        "coupled": coupled_json,
+    });
     Ok(StiffnessRun {
         model,
         shares,

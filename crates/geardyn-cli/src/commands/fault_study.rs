@@ -300,7 +300,7 @@ pub fn run_stiffness(
     if faults.is_empty() {
         return crate::commands::stiffness::run(scenario, out);
     }
-    let pair = scenario.gear_pair()?;
+
     let run = geardyn_scenario::run::stiffness(scenario, &faults)?;
     let healthy = run
         .healthy
@@ -309,28 +309,11 @@ pub fn run_stiffness(
     let faulty = &run;
     let reduction = geardyn::faults::StiffnessReduction::new(&healthy, &faulty.curve)?;
     crate::commands::stiffness::write_table(&run, out)?;
-    let faults_json: Vec<Value> = faults
-        .iter()
-        .map(|f| {
-            let mut v = json!({ "fault_si": fault_json(f) });
-            if let Fault::Crack(c) = f {
-                v["crack_percentage"] = json!(c.percentage(&pair));
-            }
-            v
-        })
-        .collect();
-    // The shared summary (the same keys for both models) with the faults
-    // and the reduction.
-    let mut summary = run.summary.clone();
-    summary["fault_list"] = json!(faults_json);
-    summary["faulty_mean_n_per_m"] = json!(faulty.curve.mean());
-    summary["faulty_min_n_per_m"] = json!(faulty.curve.min());
-    summary["max_reduction_pct"] = json!(reduction.max_percent);
-    summary["max_reduction_angle_rad"] = json!(reduction.max_angle);
-    summary["stiffness_params"] = summary["params"].clone();
+    // The shared summary: the same keys for both models, with and without
+    // faults (the fault list and the largest reduction among them).
     write_atomic(
         &out.join("summary.json"),
-        serde_json::to_string_pretty(&summary)?.as_bytes(),
+        serde_json::to_string_pretty(&run.summary)?.as_bytes(),
     )?;
     let pts = |v: &[f64]| -> Vec<(f64, f64)> {
         (0..v.len())

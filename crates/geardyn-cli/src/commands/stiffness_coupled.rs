@@ -8,7 +8,6 @@ use std::path::Path;
 
 use anyhow::Result;
 use geardyn::faults::Fault;
-use serde_json::json;
 
 use crate::output::write_atomic;
 use crate::plot::{Figure, Series};
@@ -32,19 +31,11 @@ pub fn run(scenario: &Scenario, faults: &[Fault], out: &Path) -> Result<()> {
     let ste = &r.transmission_error;
     let ste_max = ste.iter().copied().fold(f64::MIN, f64::max);
     let ste_min = ste.iter().copied().fold(f64::MAX, f64::min);
-    // The shared summary (the same keys for both models), with the coupled
-    // model's figures also at the top level as before, and the run time.
-    let mut summary = shared.summary.clone();
-    summary["load_n"] = json!(r.load);
-    summary["secant"] = json!({ "mean_n_per_m": r.secant.mean(), "min_n_per_m": r.secant.min(), "max_n_per_m": r.secant.max() });
-    summary["tangent"] = summary["coupled"]["tangent"].clone();
-    summary["loaded_ste_um"] = summary["coupled"]["loaded_ste_um"].clone();
-    summary["max_newton_iterations"] = json!(r.max_iterations);
-    summary["coupled_params"] = json!(scenario.stiffness.coupled_params());
-    summary["run_time_s"] = json!(elapsed);
+    // The shared summary: the same keys for both models (the coupled
+    // model's own figures are under `coupled`).
     write_atomic(
         &out.join("summary.json"),
-        serde_json::to_string_pretty(&summary)?.as_bytes(),
+        serde_json::to_string_pretty(&shared.summary)?.as_bytes(),
     )?;
     let period = TAU / pair.pinion.teeth as f64;
     let pick = |v: &[f64]| -> Vec<(f64, f64)> {
