@@ -1139,11 +1139,10 @@ fn violations(args: &[&str], scenario: Option<&str>) -> Vec<String> {
     fam.failures.into_iter().chain(fam.known).collect()
 }
 
-/// `geardyn profile --points 18446744073709551615 --out p.csv` panics
-/// (capacity overflow, exit 101).
+/// `geardyn profile --points 18446744073709551615 --out p.csv` panicked
+/// (capacity overflow, exit 101); the points are now bounded (exit 2).
 #[test]
-#[ignore = "bug: profile --points 18446744073709551615 panics (capacity overflow)"]
-fn profile_huge_points_panics() {
+fn profile_huge_points_is_refused() {
     must_hold(
         &[
             "profile",
@@ -1157,10 +1156,10 @@ fn profile_huge_points_panics() {
 }
 
 /// `geardyn profile --shape mesh --angle-deg nan --out p.svg` (or `.dxf`,
-/// or `inf`) exits 0 and writes NaN coordinates.
+/// or `inf`) exited 0 with NaN coordinates; a non-finite angle is now
+/// refused.
 #[test]
-#[ignore = "bug: profile --shape mesh --angle-deg nan writes NaN into the SVG/DXF (exit 0)"]
-fn profile_nan_angle_writes_nan() {
+fn profile_nan_angle_is_refused() {
     must_hold(
         &[
             "profile",
@@ -1175,12 +1174,12 @@ fn profile_nan_angle_writes_nan() {
     );
 }
 
-/// `--step 1e-300` (or `--to 1e300 --step 1`) makes a speed grid of
+/// `--step 1e-300` (or `--to 1e300 --step 1`) made a speed grid of
 /// `usize::MAX` points: capacity overflow, exit 101, in `bifurcation` and
-/// `evolve` (`geardyn::studies::speed_grid` has no bound on the count).
+/// `evolve`; `geardyn::studies::speed_grid` now refuses more than
+/// `MAX_GRID_POINTS` values.
 #[test]
-#[ignore = "bug: bifurcation/evolve --step 1e-300 panic (capacity overflow in speed_grid)"]
-fn huge_speed_grid_panics() {
+fn huge_speed_grid_is_refused() {
     let mut args = vec![
         "bifurcation",
         "--from",
@@ -1196,10 +1195,10 @@ fn huge_speed_grid_panics() {
     must_hold(&args, None);
 }
 
-/// `bifurcation --points 18446744073709551615` panics (capacity overflow).
+/// `bifurcation --points 18446744073709551615` panicked (capacity
+/// overflow); `StudyParams::validate` now bounds the points.
 #[test]
-#[ignore = "bug: bifurcation --points 18446744073709551615 panics (capacity overflow)"]
-fn huge_points_panics() {
+fn huge_points_are_refused() {
     must_hold(
         &[
             "bifurcation",
@@ -1225,8 +1224,7 @@ fn huge_points_panics() {
 /// exits 0 as if nothing were wrong (a debug build panics). It should be
 /// refused (exit 2).
 #[test]
-#[ignore = "bug: --transient-mesh-periods 18446744073709551615 overflows (wraps to a short transient, exit 0)"]
-fn huge_transient_overflows() {
+fn huge_transient_is_refused() {
     let root = tempfile::tempdir().unwrap();
     let out = Command::cargo_bin("geardyn")
         .unwrap()

@@ -228,12 +228,7 @@ fn profile<'py>(
                 .into())
             }
         };
-        if points < 2 {
-            return Err(ScenarioError(format!(
-                "invalid points = {points}: must be at least 2 per segment"
-            ))
-            .into());
-        }
+        run::check_profile_points(points)?;
         let pair = scenario.inner.gear_pair()?;
         let p = ToothProfile::new(&pair, which);
         match shape {

@@ -754,6 +754,20 @@ impl<'a> Evolution<'a> {
     }
 }
 
+/// Most points per profile segment an outline is sampled with.
+pub const MAX_PROFILE_POINTS: usize = 100_000;
+
+/// Checks the points per segment of a profile outline: 2 to
+/// [`MAX_PROFILE_POINTS`].
+pub fn check_profile_points(points: usize) -> Result<(), ScenarioError> {
+    if !(2..=MAX_PROFILE_POINTS).contains(&points) {
+        return Err(ScenarioError(format!(
+            "invalid points = {points}: must be 2 to {MAX_PROFILE_POINTS} per segment"
+        )));
+    }
+    Ok(())
+}
+
 /// The geometry of a pair as the JSON object of `geardyn geometry --json`.
 pub fn geometry_json(pair: &GearPair) -> Value {
     let gear = |g: &geardyn::geometry::GearGeometry| {

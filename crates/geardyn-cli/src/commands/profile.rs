@@ -316,10 +316,12 @@ pub fn run(pair: &GearPair, args: &ProfileArgs) -> Result<()> {
         .and_then(|e| e.to_str())
         .unwrap_or("")
         .to_ascii_lowercase();
-    if args.points_per_segment < 2 {
+    geardyn_scenario::run::check_profile_points(args.points_per_segment)
+        .map_err(|e| UsageError(format!("--points: {e}")))?;
+    if !args.pinion_angle.is_finite() {
         bail!(UsageError(format!(
-            "invalid --points {}: must be at least 2",
-            args.points_per_segment
+            "invalid --angle-deg {}: must be a finite angle",
+            args.pinion_angle.to_degrees()
         )));
     }
     let n = args.points_per_segment;

@@ -94,6 +94,10 @@ pub fn speed_bifurcation_up_down(
     Ok(UpDownStudy { up, down })
 }
 
+/// Most values of a speed (or parameter) grid: a million cases is hours of
+/// work on any machine, more is a mistyped step.
+pub const MAX_GRID_POINTS: usize = 1_000_000;
+
 /// Evenly spaced speeds `from, from + step, ..., <= to` \[rpm\] (the end is
 /// included when it lies on the grid to within 1e-9 of a step).
 ///
@@ -117,6 +121,14 @@ pub fn speed_grid(from: f64, to: f64, step: f64) -> Result<Vec<f64>> {
             format!("at least the start speed {from} rpm"),
         ));
     }
-    let n = ((to - from) / step + 1e-9).floor() as usize;
+    let intervals = ((to - from) / step + 1e-9).floor();
+    if intervals >= MAX_GRID_POINTS as f64 {
+        return Err(Error::invalid(
+            "speed grid",
+            format!("{from}..{to} step {step} ({intervals:.3e} values)"),
+            format!("at most {MAX_GRID_POINTS} values: a larger step or a narrower range"),
+        ));
+    }
+    let n = intervals as usize;
     Ok((0..=n).map(|i| from + i as f64 * step).collect())
 }

@@ -80,6 +80,13 @@ impl Default for StudyParams {
     }
 }
 
+/// Most section points a case records.
+pub const MAX_POINTS: usize = 1_000_000;
+/// Most RK4 steps per mesh period (the converged default is 64).
+pub const MAX_STEPS_PER_MESH_PERIOD: usize = 1 << 16;
+/// Longest transient [mesh periods] (the default is 600).
+pub const MAX_TRANSIENT_MESH_PERIODS: usize = 100_000_000;
+
 impl StudyParams {
     /// Checks the counts.
     pub fn validate(&self) -> Result<()> {
@@ -92,6 +99,25 @@ impl StudyParams {
         }
         if self.points == 0 {
             return Err(Error::invalid("points", 0, "at least one section point"));
+        }
+        // Upper bounds: past them a case would not end (or its counts
+        // overflow), and no study needs more.
+        for (field, value, max) in [
+            ("points", self.points, MAX_POINTS),
+            (
+                "steps_per_mesh_period",
+                self.steps_per_mesh_period,
+                MAX_STEPS_PER_MESH_PERIOD,
+            ),
+            (
+                "transient_mesh_periods",
+                self.transient_mesh_periods,
+                MAX_TRANSIENT_MESH_PERIODS,
+            ),
+        ] {
+            if value > max {
+                return Err(Error::invalid(field, value, format!("at most {max}")));
+            }
         }
         // The exponent is averaged over one renormalisation interval per
         // section point, with a batch-means error over `blocks` blocks.
