@@ -1360,8 +1360,7 @@ fn huge_backlash_simulate_fails_on_the_plot() {
 /// the SVG, `stiffness` exits 1 ("numerical failure: tooth section at
 /// height NaN mm").
 #[test]
-#[ignore = "bug: normal_module_mm = 1e160: geometry/profile write NaN (exit 0), stiffness exits 1"]
-fn huge_module_gives_nan_geometry() {
+fn huge_module_is_refused() {
     let text = set_in_text(BUILTIN_TOML, "pair.normal_module_mm", "1e160");
     let mut v = Vec::new();
     for args in [

@@ -624,8 +624,42 @@ impl Scenario {
     }
 
     /// The checked gear pair.
+    ///
+    /// A pair whose derived geometry is not finite (sizes so far from a
+    /// gear's that the involute functions lose all precision, e.g. a module
+    /// of 1e160 mm) is an input error naming the module.
     pub fn gear_pair(&self) -> Result<GearPair> {
-        Ok(GearPair::new(self.pair_spec())?)
+        let pair = GearPair::new(self.pair_spec())?;
+        let c = &pair.contact_ratios;
+        let mut numbers = vec![
+            c.transverse,
+            c.overlap,
+            c.total,
+            pair.path_of_contact,
+            pair.center_distance,
+            pair.working_pressure_angle,
+        ];
+        for g in [&pair.pinion, &pair.gear] {
+            numbers.extend([
+                g.pitch_radius,
+                g.base_radius,
+                g.tip_radius,
+                g.root_radius,
+                g.form_radius,
+                g.sap_radius,
+                g.eap_radius,
+                g.pitch_thickness,
+                g.tip_thickness,
+            ]);
+        }
+        if numbers.iter().any(|v| !v.is_finite()) {
+            return Err(ScenarioError(format!(
+                "invalid `pair.normal_module_mm` = {} with face widths {} and {} mm: the derived geometry is not finite (a module and face width of a real gear, millimetres to a few hundred, are allowed)",
+                self.pair.normal_module_mm, self.pair.pinion.face_width_mm, self.pair.gear.face_width_mm
+            ))
+            .into());
+        }
+        Ok(pair)
     }
 
     /// Torques on the pinion and the gear [N m], in equilibrium:

@@ -926,8 +926,7 @@ fn fixed_edges() {
 /// radii and the path of contact. `geardyn geometry` prints `NaN` and
 /// `inf`, `geometry --json` writes `null` for them, exit code 0.
 #[test]
-#[ignore = "bug: pair.normal_module_mm = 1e160 gives a pair whose geometry holds NaN/inf (exit 0)"]
-fn huge_module_gives_non_finite_geometry() {
+fn huge_module_is_refused_not_given_non_finite_geometry() {
     let text = set_in_text(BUILTIN_TOML, "pair.normal_module_mm", "1e160");
     let s = Scenario::parse(&text, "t").expect("parses");
     match s.gear_pair() {
