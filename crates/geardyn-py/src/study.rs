@@ -327,7 +327,15 @@ fn evolve<'py>(
     Ok(d)
 }
 
+/// The columns of a study's table of cases after the leg and the parameter
+/// (those of `cases.csv`).
+#[pyfunction]
+fn case_columns() -> Vec<&'static str> {
+    geardyn_scenario::run::CASE_COLUMNS.to_vec()
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(case_columns, m)?)?;
     m.add_function(wrap_pyfunction!(bifurcation, m)?)?;
     m.add_function(wrap_pyfunction!(evolve, m)?)?;
     Ok(())

@@ -523,6 +523,25 @@ pub struct StudyLeg {
     pub study: Study,
 }
 
+/// Columns of a study's table of cases after `leg` and the parameter
+/// (`geardyn bifurcation`'s and `evolve`'s `cases.csv`, the Python
+/// `StudyLeg.to_pandas()`); a speed study's parameter is `speed_rpm`
+/// itself, which then stands once.
+pub const CASE_COLUMNS: [&str; 12] = [
+    "speed_rpm",
+    "label",
+    "clusters",
+    "lambda_per_s",
+    "lambda_std_error_per_s",
+    "lambda_per_period",
+    "mesh_force_min_n",
+    "mesh_force_max_n",
+    "delta_min_um",
+    "delta_max_um",
+    "impact_state",
+    "failure",
+];
+
 /// The name of an impact state in outputs (`failed` for a failed case).
 pub fn impact_name(s: Option<ImpactState>) -> &'static str {
     match s {

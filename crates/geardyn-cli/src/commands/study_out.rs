@@ -70,22 +70,8 @@ pub fn write_study(out: &Path, param: &str, param_label: &str, legs: &[Leg<'_>])
     let mut sec = Csv::new(&["leg", param, "point", "delta_um", "delta_rate_mm_s"]);
     // A speed study's parameter is the speed: one column, not two.
     let speed_col = param != "speed_rpm";
-    let mut header = vec![
-        "leg",
-        param,
-        "speed_rpm",
-        "label",
-        "clusters",
-        "lambda_per_s",
-        "lambda_std_error_per_s",
-        "lambda_per_period",
-        "mesh_force_min_n",
-        "mesh_force_max_n",
-        "delta_min_um",
-        "delta_max_um",
-        "impact_state",
-        "failure",
-    ];
+    let mut header = vec!["leg", param];
+    header.extend(geardyn_scenario::run::CASE_COLUMNS);
     if !speed_col {
         header.remove(2);
     }

@@ -244,22 +244,6 @@ class StudyLeg:
     settings: Dict[str, Any]
     parameter_label: str = "speed_rpm"
 
-    _CASE_COLUMNS = (
-        "parameter",
-        "speed_rpm",
-        "label",
-        "clusters",
-        "lambda_per_s",
-        "lambda_std_error_per_s",
-        "lambda_per_period",
-        "mesh_force_min_n",
-        "mesh_force_max_n",
-        "delta_min_um",
-        "delta_max_um",
-        "impact_state",
-        "failure",
-    )
-
     def __len__(self) -> int:
         return len(self.parameter)
 
@@ -270,8 +254,11 @@ class StudyLeg:
 
     def to_pandas(self) -> "pandas.DataFrame":
         """One row per case (the columns of ``cases.csv``)."""
+        from . import _native
+
         pd = _pandas()
-        df = pd.DataFrame({c: getattr(self, c) for c in self._CASE_COLUMNS})
+        columns = ["parameter", *_native.case_columns()]
+        df = pd.DataFrame({c: getattr(self, c) for c in columns})
         df.insert(0, "leg", self.leg)
         return df
 
