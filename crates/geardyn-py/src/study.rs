@@ -139,6 +139,31 @@ fn settings_of(
     })
 }
 
+/// The mode and settings of a study call, checked (an `InputError` names
+/// the bad argument).
+fn study_inputs(
+    py: Python<'_>,
+    mode: &str,
+    clock: Option<&str>,
+    steps_per_mesh: Option<usize>,
+    transient_mesh_periods: Option<usize>,
+    points: Option<usize>,
+    exponent: bool,
+) -> PyResult<(SweepMode, StudySettings)> {
+    crate::guarded(py, || {
+        Ok((
+            mode_of(mode)?,
+            settings_of(
+                clock,
+                steps_per_mesh,
+                transient_mesh_periods,
+                points,
+                exponent,
+            )?,
+        ))
+    })
+}
+
 /// One leg as a dict of arrays (the columns of `cases.csv` and
 /// `section.csv`, same units).
 fn leg_dict<'py>(py: Python<'py>, name: &str, study: &Study) -> PyResult<Bound<'py, PyDict>> {
@@ -245,18 +270,15 @@ fn bifurcation<'py>(
 ) -> PyResult<Bound<'py, PyList>> {
     let speeds: Vec<f64> = speeds.as_array().to_vec();
     let s = &scenario.inner;
-    let prep = crate::guarded(py, || {
-        let mode = mode_of(mode)?;
-        let settings = settings_of(
-            clock,
-            steps_per_mesh,
-            transient_mesh_periods,
-            points,
-            exponent,
-        )?;
-        Ok((mode, settings))
-    })?;
-    let (mode, settings) = prep;
+    let (mode, settings) = study_inputs(
+        py,
+        mode,
+        clock,
+        steps_per_mesh,
+        transient_mesh_periods,
+        points,
+        exponent,
+    )?;
     let legs_n = if mode == SweepMode::Continuation {
         2
     } else {
@@ -303,25 +325,25 @@ fn evolve<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let values: Vec<f64> = values.as_array().to_vec();
     let s = &scenario.inner;
-    let (mode, settings) = crate::guarded(py, || {
-        Ok((
-            mode_of(mode)?,
-            settings_of(
-                clock,
-                steps_per_mesh,
-                transient_mesh_periods,
-                points,
-                exponent,
-            )?,
-        ))
-    })?;
+    let (mode, settings) = study_inputs(
+        py,
+        mode,
+        clock,
+        steps_per_mesh,
+        transient_mesh_periods,
+        points,
+        exponent,
+    )?;
     let param = EvolveParam::parse(param);
     let label = param.label();
     let study = run_detached(py, values.len(), progress.as_ref(), threads, |hooks| {
         let faults = faults_of(s, &faults)?;
         let evolution = Evolution::new(s, param, faults, &values, speed_rpm)?;
-        Ok(evolution.run(&values, mode, &settings, hooks)?.1)
+        let (_, study) = evolution.run(&values, mode, &settings, hooks)?;
+        Ok((study, evolution.warnings))
     })?;
+    let (study, warnings) = study;
+    crate::warn_all(py, &warnings)?;
     let d = leg_dict(py, "", &study)?;
     d.set_item("parameter_label", label)?;
     Ok(d)

@@ -36,10 +36,21 @@ pub fn coupled_stiffness(scenario: &Scenario, faults: &[Fault]) -> Result<Couple
     let mesh = MeshModel::new(&pair, &scenario.stiffness.params())?;
     let coupled = CoupledModel::from_model(&pair, mesh, &scenario.stiffness.coupled_params())?;
     let (t1, _) = scenario.torques(&pair);
+    coupled_with(&pair, &coupled, faults, t1)
+}
+
+/// The coupled result of a built model with `faults` under the pinion torque
+/// `t1` [N m] (the healthy pair's when there are none).
+fn coupled_with(
+    pair: &GearPair,
+    coupled: &CoupledModel,
+    faults: &[Fault],
+    t1: f64,
+) -> Result<CoupledResult> {
     Ok(if faults.is_empty() {
         coupled.compute(t1)?
     } else {
-        FaultedMesh::new(&pair, coupled.mesh(), faults)?.compute_coupled(&coupled, t1)?
+        FaultedMesh::new(pair, coupled.mesh(), faults)?.compute_coupled(coupled, t1)?
     })
 }
 
@@ -116,6 +127,7 @@ pub fn stiffness(scenario: &Scenario, faults: &[Fault]) -> Result<StiffnessRun> 
     let pair = scenario.gear_pair()?;
     let params = scenario.stiffness.params();
     let mesh = MeshModel::new(&pair, &params)?;
+    let (t1, _) = scenario.torques(&pair);
     let paper_healthy = mesh.compute()?;
     let paper = if faults.is_empty() {
         paper_healthy.clone()
@@ -136,11 +148,18 @@ pub fn stiffness(scenario: &Scenario, faults: &[Fault]) -> Result<StiffnessRun> 
             )
         }
         StiffnessModel::Coupled => {
-            let r = coupled_stiffness(scenario, faults)?;
+            // One model (its tables built once) for the faulty and the
+            // healthy pair.
+            let cm = CoupledModel::from_model(
+                &pair,
+                mesh.clone(),
+                &scenario.stiffness.coupled_params(),
+            )?;
+            let r = coupled_with(&pair, &cm, faults, t1)?;
             let healthy = if faults.is_empty() {
                 None
             } else {
-                Some(coupled_stiffness(scenario, &[])?.secant)
+                Some(coupled_with(&pair, &cm, &[], t1)?.secant)
             };
             let shares: Vec<Vec<(u32, u32, f64)>> = (0..r.secant.len())
                 .map(|i| {
@@ -153,7 +172,6 @@ pub fn stiffness(scenario: &Scenario, faults: &[Fault]) -> Result<StiffnessRun> 
             (r.secant.clone(), healthy, Some(r), shares)
         }
     };
-    let (t1, _) = scenario.torques(&pair);
     let iso = iso6336_stiffness(
         &pair,
         &Iso6336Load {
@@ -673,6 +691,8 @@ pub struct Evolution<'a> {
     speed_rpm: f64,
     severity: Option<SeverityModel>,
     base_k: Option<MeshStiffness>,
+    /// Physical-limit warnings at the evolution's speed.
+    pub warnings: Vec<String>,
 }
 
 impl<'a> Evolution<'a> {
@@ -684,7 +704,7 @@ impl<'a> Evolution<'a> {
         values: &[f64],
         speed_rpm: f64,
     ) -> Result<Evolution<'a>> {
-        speed_warnings(scenario, &[speed_rpm])?;
+        let warnings = speed_warnings(scenario, &[speed_rpm])?;
         let (Some(&lo), Some(&hi)) = (values.first(), values.last()) else {
             return Err(
                 ScenarioError("values: the list is empty; give at least one value".into()).into(),
@@ -716,6 +736,7 @@ impl<'a> Evolution<'a> {
             speed_rpm,
             severity,
             base_k,
+            warnings,
         })
     }
 

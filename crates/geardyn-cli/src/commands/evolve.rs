@@ -71,6 +71,9 @@ pub fn run(scenario: &Scenario, args: &EvolveArgs) -> Result<()> {
         ModeArg::Continuation => SweepMode::Continuation,
     };
     let evolution = Evolution::new(scenario, param.clone(), faults, &values, args.speed)?;
+    for w in &evolution.warnings {
+        eprintln!("warning: {w}");
+    }
     let bar = progress_bar(values.len(), "evolve");
     let on = |_: &CaseResult| bar.inc(1);
     let hooks = StudyHooks {
