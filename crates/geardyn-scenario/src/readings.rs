@@ -46,28 +46,11 @@ impl Reading {
 
 /// Readings that need a setting geardyn does not have: name, NOTES.md
 /// point, and the setting it would take.
-pub const UNAVAILABLE: [(&str, &str, &str); 4] = [
-    (
-        "mesh_damping_on_min_stiffness",
-        "Dynamics: the mesh-damping formula is not dimensionally a damping",
-        "c_m = 2 xi sqrt(k_min m_e) instead of the mean stiffness k_m: a choice of the stiffness in the damping formula",
-    ),
-    (
-        "mesh_damping_in_contact_only",
-        "Dynamics: F = k(t) f(delta) + c_m delta_dot (the text writes k delta)",
-        "the damping force switched off while the teeth are apart (|delta| < b), as some backlash models do, instead of acting across the gap as the paper's F",
-    ),
-    (
-        "crack_reference_area",
-        "Faults: the crack percentages of Table 2 point to a reference area of about 680 mm^2",
-        "the area that the crack percentage is referred to (face width times the crack length reaching the centre line, or another)",
-    ),
-    (
-        "hertz_without_cos_beta_b",
-        "Mesh stiffness: per-slice Hertz stiffness pi E dy / (4 (1 - nu^2) cos beta_b)",
-        "the slice's contact line taken as dy (no 1 / cos beta_b)",
-    ),
-];
+pub const UNAVAILABLE: [(&str, &str, &str); 1] = [(
+    "crack_reference_area",
+    "Faults: the crack percentages of Table 2 point to a reference area of about 680 mm^2",
+    "the area that the crack percentage is referred to (face width times the crack length reaching the centre line, or another)",
+)];
 
 fn float(v: f64) -> toml::Value {
     toml::Value::Float(v)
@@ -108,6 +91,16 @@ pub fn readings(scenario: &Scenario) -> anyhow::Result<Vec<Reading>> {
         _ => "gear",
     };
     let b = scenario.dynamics.half_backlash_um;
+    // The other value of a two-valued setting.
+    let other = |path: &str, a: &str, b: &str| -> anyhow::Result<toml::Value> {
+        let now = scenario.field(path)?;
+        Ok(toml::Value::String(
+            if now.as_str() == Some(a) { b } else { a }.into(),
+        ))
+    };
+    let damping_k = other("dynamics.mesh_damping_stiffness", "min", "mean")?;
+    let damping_acts = other("dynamics.mesh_damping_acts", "in_contact", "always")?;
+    let hertz_line = other("stiffness.hertz_contact_line", "axial", "inclined")?;
     Ok(vec![
         Reading {
             name: "torque_on_other_gear".into(),
@@ -158,6 +151,24 @@ pub fn readings(scenario: &Scenario) -> anyhow::Result<Vec<Reading>> {
             changes: vec![("stiffness.model".into(), toml::Value::String("coupled".into()))],
         },
         Reading {
+            name: "mesh_damping_on_min_stiffness".into(),
+            notes: "Dynamics: the mesh-damping formula c_m = 2 xi sqrt(k m_e) names no stiffness",
+            description: format!("c_m = 2 xi sqrt(k_ref m_e) with k_ref the {} stiffness", damping_k.as_str().unwrap_or("")),
+            changes: vec![("dynamics.mesh_damping_stiffness".into(), damping_k)],
+        },
+        Reading {
+            name: "mesh_damping_in_contact_only".into(),
+            notes: "Dynamics: F = k(t) f(delta) + c_m delta_dot (the text writes k delta)",
+            description: format!("the mesh damping acting {} (the vector field then jumps at contact; exponents omit the saltation term)", damping_acts.as_str().unwrap_or("").replace('_', " ")),
+            changes: vec![("dynamics.mesh_damping_acts".into(), damping_acts)],
+        },
+        Reading {
+            name: "hertz_without_cos_beta_b".into(),
+            notes: "Mesh stiffness: per-slice Hertz stiffness pi E dy / (4 (1 - nu^2) cos beta_b)",
+            description: format!("the paper model's Hertz term with the slice's contact line {}", if hertz_line.as_str() == Some("axial") { "dy (no 1 / cos beta_b)" } else { "dy / cos beta_b" }),
+            changes: vec![("stiffness.hertz_contact_line".into(), hertz_line)],
+        },
+        Reading {
             name: "contact_on_75mm".into(),
             notes: "Geometry: the contact ratio 2.53 is computed on the pinion's 75 mm",
             description: "contact over the pinion's face width (the gear's set to it)".into(),
@@ -189,7 +200,7 @@ mod tests {
         let base = Scenario::builtin();
         let before = leaves(&base);
         let rs = readings(&base).unwrap();
-        assert!(rs.len() >= 9);
+        assert!(rs.len() >= 12);
         let mut names = std::collections::BTreeSet::new();
         for r in &rs {
             assert!(names.insert(r.name.as_str()), "{} twice", r.name);

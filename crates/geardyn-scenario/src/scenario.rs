@@ -10,8 +10,8 @@ use std::path::Path;
 
 use anyhow::Result;
 use geardyn::dynamics::{
-    BearingParams, DynamicsParams, GearDynamics, Integrator, SimulationParams,
-    TeProjection as LibTe,
+    BearingParams, DampingGap, DampingStiffness, DynamicsParams, GearDynamics, Integrator,
+    SimulationParams, TeProjection as LibTe,
 };
 use geardyn::geometry::{GearPair, GearPairSpec, GearSpec, Hand, Material, RackSpec, Which};
 use geardyn::indicators::GearMetricOptions;
@@ -132,6 +132,14 @@ pub struct DynamicsToml {
     pub te_phase_deg: f64,
     pub te_projection: TeProjection,
     pub mesh_damping_ratio: f64,
+    /// The stiffness of `c_m = 2 xi sqrt(k_ref m_e)`: `mean` (the default)
+    /// or `min`.
+    #[serde(default)]
+    pub mesh_damping_stiffness: DampingStiffness,
+    /// Where the mesh damping acts: `always` (the default, across the
+    /// backlash too, as the paper's F) or `in_contact`.
+    #[serde(default)]
+    pub mesh_damping_acts: DampingGap,
     pub pinion: BodyToml,
     pub gear: BodyToml,
 }
@@ -147,6 +155,17 @@ pub struct BodyToml {
     pub bearing_stiffness_z_n_per_m: f64,
     pub bearing_damping_y_n_s_per_m: f64,
     pub bearing_damping_z_n_s_per_m: f64,
+}
+
+/// A slice's contact line in the Hertz term (`stiffness.hertz_contact_line`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum HertzLine {
+    /// `dy / cos(beta_b)`, the seed paper's `k_h`.
+    #[default]
+    Inclined,
+    /// `dy`.
+    Axial,
 }
 
 /// Which continuous stiffness function the dynamics uses.
@@ -173,6 +192,10 @@ pub struct StiffnessToml {
     pub model: StiffnessModel,
     #[serde(default = "yes")]
     pub axial_correction: bool,
+    /// The `paper` model's Hertz term: a slice's contact line `inclined` (`dy /
+    /// cos(beta_b)`, the paper's formula, the default) or `axial` (`dy`).
+    #[serde(default)]
+    pub hertz_contact_line: HertzLine,
     /// `coupled` only: the section of a helical slice's teeth, `transverse`
     /// (the default) or `normal` (the virtual spur gear of ISO 6336).
     #[serde(default)]
@@ -217,6 +240,7 @@ impl Default for StiffnessToml {
         StiffnessToml {
             model: StiffnessModel::Coupled,
             axial_correction: true,
+            hertz_contact_line: HertzLine::Inclined,
             tooth_section: ToothSection::Transverse,
             body_bending: true,
             tooth_plate: true,
@@ -244,6 +268,7 @@ impl StiffnessToml {
                 .unwrap_or(d.samples_per_revolution),
             slice_rule: self.slice_rule.unwrap_or(d.slice_rule),
             axial_correction: self.axial_correction,
+            hertz_inclined_line: self.hertz_contact_line == HertzLine::Inclined,
         }
     }
 }
@@ -533,6 +558,8 @@ impl Scenario {
         }
         p.half_backlash = d.half_backlash_um / 1e6;
         p.damping_ratio = d.mesh_damping_ratio;
+        p.damping_stiffness = d.mesh_damping_stiffness;
+        p.damping_gap = d.mesh_damping_acts;
         p.te_mean = d.te_mean_um / 1e6;
         p.te_amplitude = d.te_amplitude_um / 1e6;
         p.te_phase = d.te_phase_deg.to_radians();

@@ -544,3 +544,33 @@ fn rejects_bad_settings() {
     .unwrap();
     assert!(model.compute_with(|_, _| &other).is_err());
 }
+
+/// The Hertz term's two readings of a slice's contact line (issue 23):
+/// with `L = dy` instead of `dy / cos(beta_b)` every slice compliance grows
+/// by exactly `4 (1 - nu^2) (1 - cos(beta_b)) / (pi E)` per unit width (the
+/// closed form of the two line-contact compliances), and nothing else
+/// changes.
+#[test]
+fn hertz_contact_line_readings_differ_by_the_closed_form() {
+    let pair = GearPair::seed_paper();
+    let inclined = MeshModel::new(&pair, &StiffnessParams::default()).unwrap();
+    let axial = MeshModel::new(
+        &pair,
+        &StiffnessParams {
+            hertz_inclined_line: false,
+            ..StiffnessParams::default()
+        },
+    )
+    .unwrap();
+    let m = &pair.spec.material;
+    let nu = m.poisson_ratio;
+    let cb = pair.base_helix_angle.cos();
+    let extra = 4.0 * (1.0 - nu * nu) * (1.0 - cb) / (std::f64::consts::PI * m.youngs_modulus);
+    assert!(cb < 0.99, "a helical pair: {cb}");
+    for i in 0..=20 {
+        let s = 0.05 * i as f64 * inclined.path_of_contact();
+        let d =
+            1.0 / axial.slice_stiffness_per_width(s) - 1.0 / inclined.slice_stiffness_per_width(s);
+        assert!((d - extra).abs() <= 1e-9 * extra, "s = {s}: {d} vs {extra}");
+    }
+}

@@ -96,7 +96,8 @@ pub use self::model::{
     Energy, GearDynamics, LinearMatrices, MeshExcitation, DOF, FALLBACK_LENGTH_SCALE, STATES,
 };
 pub use self::params::{
-    hollow_cylinder_inertia, AxialSign, BearingParams, DynamicsParams, TeProjection,
+    hollow_cylinder_inertia, AxialSign, BearingParams, DampingGap, DampingStiffness,
+    DynamicsParams, TeProjection,
 };
 pub use self::relative::{RelativeDynamics, RELATIVE_STATES};
 pub use self::simulate::{

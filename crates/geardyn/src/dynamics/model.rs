@@ -2,7 +2,7 @@ use std::f64::consts::TAU;
 
 use serde::Serialize;
 
-use super::params::{DynamicsParams, TeProjection};
+use super::params::{DampingGap, DampingStiffness, DynamicsParams, TeProjection};
 use crate::error::{Error, Result};
 use crate::ode::{ForcedSystem, OdeSystem};
 use crate::stiffness::{MeshStiffness, StiffnessFit, StiffnessFitKind};
@@ -125,8 +125,10 @@ pub struct LinearMatrices {
 /// `M = diag(m1, m1, I1, m2, m2, I2)`, `K_b`, `C_b` the bearings (Table 3),
 /// `T1 = T2 r_b1 / r_b2` so that the static mesh force `F_s = T2 / r_b2`
 /// balances both torques. The mesh damping is
-/// `c_m = 2 xi sqrt(k_m m_e)`, `m_e = I1 I2 / (I1 r_b2^2 + I2 r_b1^2)`,
-/// `k_m` the mean of `K` over the revolution (NOTES.md).
+/// `c_m = 2 xi sqrt(k_ref m_e)`, `m_e = I1 I2 / (I1 r_b2^2 + I2 r_b1^2)`,
+/// `k_ref` the mean `k_m` of `K` over the revolution (NOTES.md) or its
+/// minimum ([`DampingStiffness`]); it acts at every `delta` or only in
+/// contact ([`DampingGap`]).
 ///
 /// # What is integrated
 /// The paper's dimensionless form (sec. 2): time `tau = omega_n t`,
@@ -141,7 +143,8 @@ pub struct LinearMatrices {
 ///
 /// ```text
 /// U_j'' = g_j - a_j U_j - d_j U_j' - (m_e / mu_j) w_j Phi,
-/// Phi   = kappa(tau) f_hat(Lambda) + 2 xi Lambda',   Lambda = w . U - e_p / b_s,
+/// Phi   = kappa(tau) f_hat(Lambda) + zeta(Lambda) Lambda',   Lambda = w . U - e_p / b_s,
+/// zeta  = 2 xi sqrt(k_ref / k_m)  (0 inside the backlash with DampingGap::InContact),
 /// a_j = k_j / (mu_j omega_n^2),  d_j = c_j / (mu_j omega_n),
 /// g_j = (external force)_j / (mu_j b_s omega_n^2),  kappa = K / k_m,
 /// ```
@@ -179,7 +182,10 @@ pub struct GearDynamics {
     d: [f64; DOF],
     g: [f64; DOF],
     bhat: f64,
+    /// Dimensionless mesh damping in contact, `c_m / (m_e omega_n)`.
     zeta_m: f64,
+    /// The same inside the backlash (`zeta_m` or 0, [`DampingGap`]).
+    zeta_gap: f64,
     angle_rate: f64,
     rev_rate: f64,
     mesh_angle_per_rev: f64,
@@ -229,7 +235,14 @@ impl GearDynamics {
         let m_e = p.equivalent_mass();
         let omega_n = (k_mean / m_e).sqrt();
         let length_scale = p.half_backlash.max(FALLBACK_LENGTH_SCALE);
-        let mesh_damping = 2.0 * p.damping_ratio * (k_mean * m_e).sqrt();
+        // c_m = 2 xi sqrt(k_ref m_e); dimensionless c_m / (m_e omega_n)
+        // = 2 xi sqrt(k_ref / k_m).
+        let k_ref = match p.damping_stiffness {
+            DampingStiffness::Mean => k_mean,
+            DampingStiffness::Min => stiffness.min(),
+        };
+        let mesh_damping = 2.0 * p.damping_ratio * (k_ref * m_e).sqrt();
+        let zeta_m = 2.0 * p.damping_ratio * (k_ref / k_mean).sqrt();
         let (r1, r2) = (p.pinion_base_radius, p.gear_base_radius);
         let line_mass = [
             p.pinion_mass,
@@ -302,7 +315,11 @@ impl GearDynamics {
             d,
             g,
             bhat: p.half_backlash / length_scale,
-            zeta_m: 2.0 * p.damping_ratio,
+            zeta_m,
+            zeta_gap: match p.damping_gap {
+                DampingGap::Always => zeta_m,
+                DampingGap::InContact => 0.0,
+            },
             angle_rate: 0.0,
             rev_rate: 0.0,
             mesh_angle_per_rev: TAU * p.pinion_teeth as f64,
@@ -354,7 +371,7 @@ impl GearDynamics {
         self.k_mean
     }
 
-    /// Mesh damping c_m = 2 xi sqrt(k_m m_e) [N s/m].
+    /// Mesh damping c_m = 2 xi sqrt(k_ref m_e) [N s/m] (in contact).
     pub fn mesh_damping(&self) -> f64 {
         self.mesh_damping
     }
@@ -523,6 +540,18 @@ impl GearDynamics {
         (e.te, e.te_rate)
     }
 
+    /// Dimensionless mesh damping at `Lambda`: `zeta_m` in contact
+    /// (`|Lambda| > b_hat`), `zeta_gap` inside the backlash (the same value
+    /// unless [`DampingGap::InContact`]). A select, not a branch.
+    #[inline(always)]
+    fn damping(&self, lambda: f64) -> f64 {
+        if lambda.abs() > self.bhat {
+            self.zeta_m
+        } else {
+            self.zeta_gap
+        }
+    }
+
     /// Dead-zone function `f_hat` of the dimensionless half backlash.
     #[inline]
     fn dead_zone(&self, lambda: f64) -> f64 {
@@ -558,7 +587,7 @@ impl GearDynamics {
     /// line of action (positive: drive-side contact pushing the teeth apart).
     pub fn mesh_force(&self, tau: f64, x: &[f64]) -> f64 {
         let (l, dl) = self.lambda(tau, x);
-        self.force_to_si(self.kappa(tau) * self.dead_zone(l) + self.zeta_m * dl)
+        self.force_to_si(self.kappa(tau) * self.dead_zone(l) + self.damping(l) * dl)
     }
 
     /// Elastic part of the mesh force K f(delta) \[N\]: positive in drive-side
@@ -723,23 +752,22 @@ impl GearDynamics {
 
     /// Dimensionless coefficients of the mesh and bearing terms, for the
     /// reduced system of [`crate::dynamics::RelativeDynamics`]:
-    /// `(w, m_e / mu_j w_j, a_j, d_j, 2 xi)` (see [`GearDynamics`]).
-    pub(crate) fn coefficients(&self) -> (&[f64; DOF], &[f64; DOF], &[f64; DOF], &[f64; DOF], f64) {
-        (&self.w, &self.wm, &self.a, &self.d, self.zeta_m)
+    /// `(w, m_e / mu_j w_j, a_j, d_j)` (see [`GearDynamics`]; the damping
+    /// comes from [`GearDynamics::eval_relative`]).
+    pub(crate) fn coefficients(&self) -> (&[f64; DOF], &[f64; DOF], &[f64; DOF], &[f64; DOF]) {
+        (&self.w, &self.wm, &self.a, &self.d)
     }
 
-    /// Slope `kappa f_hat'(Lambda)` of the elastic mesh term at `(tau, x)`:
-    /// `K / k_m` outside the backlash, 0 inside (closed ends included).
+    /// Slope `kappa f_hat'(Lambda)` of the elastic mesh term at `(tau, x)`
+    /// (`K / k_m` outside the backlash, 0 inside, closed ends included) and
+    /// the damping coefficient in effect there.
     #[inline]
-    pub(crate) fn contact_slope(&self, tau: f64, x: &[f64]) -> f64 {
+    pub(crate) fn contact_slope(&self, tau: f64, x: &[f64]) -> (f64, f64) {
         // One evaluation of the excitation (as in `eval`), not two.
         let exc = self.excitation(tau);
         let (l, _) = self.mesh_lambda(&exc, x);
-        if l.abs() > self.bhat {
-            exc.kappa
-        } else {
-            0.0
-        }
+        let slope = if l.abs() > self.bhat { exc.kappa } else { 0.0 };
+        (slope, self.damping(l))
     }
 
     /// `(Lambda, Lambda')` of the right-hand side: with
@@ -760,7 +788,7 @@ impl GearDynamics {
     #[inline(always)]
     fn eval(&self, exc: &MeshExcitation, x: &[f64], dx: &mut [f64]) -> f64 {
         let (l, dl) = self.mesh_lambda(exc, x);
-        let phi = exc.kappa * self.dead_zone(l) + self.zeta_m * dl;
+        let phi = exc.kappa * self.dead_zone(l) + self.damping(l) * dl;
         dx[..DOF].copy_from_slice(&x[DOF..]);
         // Translations: bearings, no external force. Rotations: torques, no bearings.
         for j in [0, 1, 3, 4] {
@@ -790,21 +818,24 @@ impl GearDynamics {
     /// Writes `dr/dtau` of the reduced state `r` for the excitation `exc`
     /// (the full model's `eval` at the expanded state, reduced: the same
     /// operations in the same order) and returns the slope
-    /// `kappa f_hat'(Lambda)` of the elastic mesh term.
+    /// `kappa f_hat'(Lambda)` of the elastic mesh term and the damping
+    /// coefficient in effect (`dPhi/dLambda` and `dPhi/dLambda'`).
     #[inline(always)]
-    pub(crate) fn eval_relative(&self, exc: &MeshExcitation, r: &[f64], dr: &mut [f64]) -> f64 {
+    pub(crate) fn eval_relative(
+        &self,
+        exc: &MeshExcitation,
+        r: &[f64],
+        dr: &mut [f64],
+    ) -> (f64, f64) {
         let (l, dl) = self.relative_lambda(exc, r);
-        let phi = exc.kappa * self.dead_zone(l) + self.zeta_m * dl;
+        let phi = exc.kappa * self.dead_zone(l) + self.damping(l) * dl;
         dr[..5].copy_from_slice(&r[5..10]);
         for (i, j) in [0, 1, 3, 4].into_iter().enumerate() {
             dr[5 + i] = -self.a[j] * r[i] - self.d[j] * r[5 + i] - self.wm[j] * phi;
         }
         dr[9] = (self.g[2] - self.wm[2] * phi) - (self.g[5] - self.wm[5] * phi);
-        if l.abs() > self.bhat {
-            exc.kappa
-        } else {
-            0.0
-        }
+        let slope = if l.abs() > self.bhat { exc.kappa } else { 0.0 };
+        (slope, self.damping(l))
     }
 }
 
@@ -821,7 +852,7 @@ impl OdeSystem for GearDynamics {
 
     /// Analytic Jacobian. `K` depends on time only, so
     /// `d(U_j'')/dU_k = -a_j [j = k] - (m_e / mu_j) w_j kappa f_hat'(Lambda) w_k`
-    /// and `d(U_j'')/dU_k' = -d_j [j = k] - (m_e / mu_j) w_j 2 xi w_k`, with
+    /// and `d(U_j'')/dU_k' = -d_j [j = k] - (m_e / mu_j) w_j zeta w_k`, with
     /// `f_hat' = 1` outside the backlash and 0 inside (its closed ends
     /// included): one of three constant matrices at each time.
     fn jacobian(&self, tau: f64, x: &[f64], jac: &mut [f64]) -> bool {
@@ -831,13 +862,14 @@ impl OdeSystem for GearDynamics {
         } else {
             0.0
         };
+        let zeta = self.damping(l);
         jac[..STATES * STATES].fill(0.0);
         for j in 0..DOF {
             jac[j * STATES + DOF + j] = 1.0;
             let row = (DOF + j) * STATES;
             for k in 0..DOF {
                 jac[row + k] = -self.wm[j] * slope * self.w[k];
-                jac[row + DOF + k] = -self.wm[j] * self.zeta_m * self.w[k];
+                jac[row + DOF + k] = -self.wm[j] * zeta * self.w[k];
             }
             jac[row + j] -= self.a[j];
             jac[row + DOF + j] -= self.d[j];

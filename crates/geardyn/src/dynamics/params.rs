@@ -52,6 +52,38 @@ pub enum TeProjection {
     None,
 }
 
+/// Which mesh stiffness the mesh damping `c_m = 2 xi sqrt(k_ref m_e)` takes
+/// as `k_ref`. The seed paper writes the formula with "k" and no subscript
+/// (NOTES.md, "Dynamics"); the mean is the usual choice (Kahraman and Singh
+/// 1990 take the mean mesh stiffness), the minimum a lower bound some
+/// authors use.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DampingStiffness {
+    /// `k_ref = k_m`, the mean over a pinion revolution (the default).
+    #[default]
+    Mean,
+    /// `k_ref = min K(theta)`.
+    Min,
+}
+
+/// Where the mesh damping force acts.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DampingGap {
+    /// `F = K f(delta) + c_m delta_dot` at every `delta`, across the gap
+    /// too, as the seed paper writes F (the default; the vector field is
+    /// continuous).
+    #[default]
+    Always,
+    /// `F = K f(delta) + c_m delta_dot [|delta| > b]`: no damping while the
+    /// teeth are apart, as some backlash models do (e.g. Theodossiades and
+    /// Natsiavas 2000). The vector field then jumps by `c_m delta_dot` at
+    /// `|delta| = b`; the tangent (Lyapunov) propagation takes the
+    /// piecewise Jacobian and omits the saltation term of that jump.
+    InContact,
+}
+
 /// Stiffness and damping of one bearing, in y and z.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct BearingParams {
@@ -111,8 +143,12 @@ pub struct DynamicsParams {
     /// Half backlash b \[m\] (Table 3: 40 um; the text calls b "half of the
     /// backlash", NOTES.md). Zero removes the dead zone.
     pub half_backlash: f64,
-    /// Mesh damping ratio xi [-] (Table 3: 0.03); `c_m = 2 xi sqrt(k_m m_e)`.
+    /// Mesh damping ratio xi [-] (Table 3: 0.03); `c_m = 2 xi sqrt(k_ref m_e)`.
     pub damping_ratio: f64,
+    /// The stiffness `k_ref` of the mesh damping (default: the mean).
+    pub damping_stiffness: DampingStiffness,
+    /// Where the mesh damping acts (default: always, across the gap too).
+    pub damping_gap: DampingGap,
     /// Mean transmission error e0 \[m\] (not in the paper: 0).
     pub te_mean: f64,
     /// First-harmonic transmission error amplitude e1 \[m\] (Table 3: 10 um).
@@ -170,6 +206,8 @@ impl DynamicsParams {
             gear_bearing,
             half_backlash: 40e-6,
             damping_ratio: 0.03,
+            damping_stiffness: DampingStiffness::Mean,
+            damping_gap: DampingGap::Always,
             te_mean: 0.0,
             te_amplitude: 10e-6,
             te_phase: 0.0,

@@ -55,13 +55,12 @@ pub struct RelativeDynamics {
     wm: [f64; 5],
     a: [f64; 5],
     d: [f64; 5],
-    zeta_m: f64,
 }
 
 impl RelativeDynamics {
     /// Wraps `model`.
     pub fn new(model: GearDynamics) -> Self {
-        let (w, wm, a, d, zeta_m) = model.coefficients();
+        let (w, wm, a, d) = model.coefficients();
         let pick = |v: &[f64; DOF]| std::array::from_fn(|i| v[FULL_INDEX[i]]);
         let mut wmr: [f64; 5] = pick(wm);
         wmr[4] = wm[2] - wm[5];
@@ -75,7 +74,6 @@ impl RelativeDynamics {
             wm: wmr,
             a: ar,
             d: dr,
-            zeta_m,
             model,
         }
     }
@@ -152,18 +150,18 @@ impl OdeSystem for RelativeDynamics {
     }
 
     /// `f` and `J v` with one evaluation of the excitation: `J` (below) is
-    /// the diagonal `-a`, `-d` plus the rank-one term `-wm (s w^T, 2 xi w^T)`,
-    /// so `(J v)_(5+i) = -a_i v_i - d_i v_(5+i) - wm_i (s (w . v_q) + 2 xi (w . v_q'))`
+    /// the diagonal `-a`, `-d` plus the rank-one term `-wm (s w^T, zeta w^T)`,
+    /// so `(J v)_(5+i) = -a_i v_i - d_i v_(5+i) - wm_i (s (w . v_q) + zeta (w . v_q'))`
     /// in `O(n)`.
     #[inline]
     fn rhs_tangent(&self, tau: f64, r: &[f64], v: &[f64], dr: &mut [f64], jv: &mut [f64]) -> bool {
-        let slope = self.model.eval_relative(&self.model.excitation(tau), r, dr);
+        let (slope, zeta) = self.model.eval_relative(&self.model.excitation(tau), r, dr);
         let (mut wq, mut wr) = (0.0, 0.0);
         for k in 0..5 {
             wq += self.w[k] * v[k];
             wr += self.w[k] * v[5 + k];
         }
-        let coupling = slope * wq + self.zeta_m * wr;
+        let coupling = slope * wq + zeta * wr;
         jv[..5].copy_from_slice(&v[5..10]);
         for i in 0..5 {
             jv[5 + i] = -self.a[i] * v[i] - self.d[i] * v[5 + i] - self.wm[i] * coupling;
@@ -173,18 +171,18 @@ impl OdeSystem for RelativeDynamics {
 
     /// Analytic Jacobian: with `s = kappa f_hat'(Lambda)` (piecewise
     /// constant, [`GearDynamics`]), `d(U_i'')/dU_k = -a_i [i = k] - wm_i s w_k`
-    /// and `d(U_i'')/dU_k' = -d_i [i = k] - wm_i 2 xi w_k`, in the reduced
+    /// and `d(U_i'')/dU_k' = -d_i [i = k] - wm_i zeta w_k`, in the reduced
     /// coefficients (`wm_D = wm_3 - wm_6`, `w_D = w_3 = 1`).
     fn jacobian(&self, tau: f64, r: &[f64], jac: &mut [f64]) -> bool {
         const N: usize = RELATIVE_STATES;
-        let slope = self.model.contact_slope(tau, &Self::expand(r));
+        let (slope, zeta) = self.model.contact_slope(tau, &Self::expand(r));
         jac[..N * N].fill(0.0);
         for i in 0..5 {
             jac[i * N + 5 + i] = 1.0;
             let row = (5 + i) * N;
             for k in 0..5 {
                 jac[row + k] = -self.wm[i] * slope * self.w[k];
-                jac[row + 5 + k] = -self.wm[i] * self.zeta_m * self.w[k];
+                jac[row + 5 + k] = -self.wm[i] * zeta * self.w[k];
             }
             jac[row + i] -= self.a[i];
             jac[row + 5 + i] -= self.d[i];

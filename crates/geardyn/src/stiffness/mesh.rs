@@ -213,7 +213,13 @@ impl MeshModel {
             ));
         }
         let beta_b = pair.base_helix_angle;
-        let hertz = hertz_compliance(&pair.spec.material, beta_b);
+        // The contact line dy / cos(beta_b) or dy (StiffnessParams::hertz_inclined_line).
+        let line_angle = if params.hertz_inclined_line {
+            beta_b
+        } else {
+            0.0
+        };
+        let hertz = hertz_compliance(&pair.spec.material, line_angle);
         let n = params.table_intervals;
         let combined = (0..=n)
             .map(|i| {

@@ -57,6 +57,12 @@ pub struct StiffnessParams {
     /// model with the bodies' bending (`CoupledParams::body_bending`, which
     /// models the axial force) ignores it.
     pub axial_correction: bool,
+    /// Take a slice's contact line as `dy / cos(beta_b)` long in the Hertz
+    /// term, `k_h = pi E dy / (4 (1 - nu^2) cos(beta_b))`, as the seed
+    /// paper writes it (true, the default); false takes it as `dy`, the
+    /// other reading of that formula (NOTES.md, "Mesh stiffness"). See
+    /// [`super::foundation::hertz_compliance`].
+    pub hertz_inclined_line: bool,
 }
 
 impl Default for StiffnessParams {
@@ -79,6 +85,7 @@ impl Default for StiffnessParams {
             samples_per_revolution: 3600,
             slice_rule: SliceRule::Clipped,
             axial_correction: true,
+            hertz_inclined_line: true,
         }
     }
 }

@@ -7,6 +7,7 @@
 
 mod common;
 mod convergence;
+mod damping;
 mod energy;
 mod errors;
 mod linear;
