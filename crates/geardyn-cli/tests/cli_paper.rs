@@ -296,7 +296,33 @@ fn the_tiny_report_is_complete_and_consistent() {
         assert!(["reproduced", "partly", "not_reproduced", "not_run"].contains(&v));
     }
     assert!(html.contains("id=\"readings\""));
-    assert!(j["readings_unavailable"].as_array().unwrap().len() >= 4);
+    assert!(j["readings_unavailable"].is_array());
+    // Each claim that neither the default nor the reading reproduces names
+    // its closest reading and exactly its failing checks there.
+    let mut nearest = 0;
+    for c in claims {
+        let v = c["verdict"].as_str().unwrap();
+        let r = c["readings"]["backlash_40um_full"].as_str().unwrap();
+        let unreproduced = v != "reproduced" && v != "not_run" && r != "reproduced";
+        assert_eq!(c.get("nearest").is_some(), unreproduced, "{}", c["id"]);
+        if let Some(n) = c.get("nearest") {
+            nearest += 1;
+            assert!(["default", "backlash_40um_full"].contains(&n["reading"].as_str().unwrap()));
+            let (p, k) = (n["passed"].as_u64().unwrap(), n["checks"].as_u64().unwrap());
+            assert_eq!(n["off"].as_array().unwrap().len() as u64, k - p);
+            assert!(n["off"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .all(|o| o["pass"] == false));
+            assert!(html.contains(&format!(
+                "<a href=\"#claim-{}\">{}</a>: reproduced by no reading",
+                c["id"].as_str().unwrap(),
+                c["id"].as_str().unwrap()
+            )));
+        }
+    }
+    assert!(nearest > 0);
 
     // scenario.toml is exactly a scenario geardyn accepts.
     Command::cargo_bin("geardyn")

@@ -197,6 +197,12 @@ pub struct ClaimResult {
     /// Its verdict under each alternative reading (`paper --readings`):
     /// reading name to verdict; empty without `--readings`.
     pub readings: std::collections::BTreeMap<String, Verdict>,
+    /// For a claim that neither the default nor any reading reproduces
+    /// (with `--readings`): the reading that passes most of its checks
+    /// (the default where none passes more) and its checks that still fail,
+    /// with geardyn's values under that reading.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub nearest: Option<super::readings::Nearest>,
 }
 
 /// Verdict counts: reproduced, partly, not reproduced, not run.
@@ -452,6 +458,7 @@ pub fn evaluate(defs: &[ClaimDef], r: &Results) -> Result<Vec<ClaimResult>> {
             note,
             figure,
             readings: std::collections::BTreeMap::new(),
+            nearest: None,
         });
     }
     Ok(out)

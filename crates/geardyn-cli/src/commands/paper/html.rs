@@ -313,33 +313,32 @@ fn readings_table(verdicts: &[ClaimResult], runs: &[ReadingRun]) -> String {
             }
         }
         s.push_str("</tr>\n");
-        let any = c.verdict == Verdict::Reproduced
-            || runs
-                .iter()
-                .filter_map(|r| r.outcomes.get(&c.id))
-                .any(|o| o.verdict == Verdict::Reproduced);
-        if !any && c.verdict != Verdict::NotRun {
-            let best = runs
-                .iter()
-                .filter_map(|r| r.outcomes.get(&c.id).map(|o| (r, o)))
-                .max_by_key(|(_, o)| o.passed);
+        if let Some(n) = &c.nearest {
             let passed_default = c.checks.iter().filter(|k| k.pass).count();
-            none.push(match best {
-                Some((r, o)) if o.passed > passed_default => format!(
-                    "<li>{}: reproduced by no reading; closest {} ({} of {} checks, the default {}); what is still off: see its checks in the claims table</li>",
-                    esc(&c.id),
-                    esc(&r.name),
-                    o.passed,
-                    o.checks,
-                    passed_default
-                ),
-                _ => format!(
-                    "<li>{}: reproduced by no reading; none passes more of its checks than the default ({} of {})</li>",
-                    esc(&c.id),
-                    passed_default,
-                    c.checks.len()
-                ),
-            });
+            let off: Vec<String> = n
+                .off
+                .iter()
+                .map(|k| {
+                    format!(
+                        "{}: paper {}, geardyn {}",
+                        esc(&k.what),
+                        esc(&k.paper),
+                        esc(&k.geardyn)
+                    )
+                })
+                .collect();
+            none.push(format!(
+                "<li><a href=\"#claim-{id}\">{id}</a>: reproduced by no reading; closest: {which} ({} of {} checks; the default {passed_default}). Still off: {}</li>",
+                n.passed,
+                n.checks,
+                if off.is_empty() { "nothing".to_string() } else { off.join("; ") },
+                id = esc(&c.id),
+                which = if n.reading == "default" {
+                    "the default (no reading passes more of its checks)".to_string()
+                } else {
+                    esc(&n.reading)
+                },
+            ));
         }
     }
     s.push_str("</table>\n");

@@ -479,6 +479,9 @@ pub fn run(scenario: &Scenario, args: &PaperArgs) -> Result<Results> {
                         c.readings.insert(run.name.clone(), o.verdict);
                     }
                 }
+                if !runs.is_empty() {
+                    c.nearest = readings::nearest(c, &runs);
+                }
             }
             let total = started.elapsed().as_secs_f64();
             write_claims(&stage, &verdicts, &results, total, &runs)?;

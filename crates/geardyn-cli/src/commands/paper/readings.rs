@@ -17,9 +17,10 @@ use std::time::Instant;
 
 use anyhow::Result;
 use geardyn_scenario::readings::{readings, Reading};
+use rayon::prelude::*;
 use serde::Serialize;
 
-use super::claims::{evaluate, ClaimDef, ClaimResult, Verdict};
+use super::claims::{evaluate, Check, ClaimDef, ClaimResult, Verdict};
 use super::{build, CaseSpeeds, Resolution};
 use crate::scenario::Scenario;
 
@@ -32,6 +33,63 @@ pub struct Outcome {
     pub passed: usize,
     /// Checks.
     pub checks: usize,
+    /// The checks that fail under this reading: what, the paper's value,
+    /// geardyn's value under the reading.
+    pub off: Vec<Check>,
+}
+
+/// The closest reading of a claim no reading reproduces: the one that
+/// passes most of its checks (ties and no improvement: the default).
+#[derive(Debug, Clone, Serialize)]
+pub struct Nearest {
+    /// `default` or a reading's name.
+    pub reading: String,
+    /// Checks passed under it.
+    pub passed: usize,
+    /// Checks.
+    pub checks: usize,
+    /// What is still off: its failing checks under that reading.
+    pub off: Vec<Check>,
+}
+
+/// [`Nearest`] for `claim` under `runs`, `None` when the default or a
+/// reading reproduces it or it was not run.
+pub fn nearest(claim: &ClaimResult, runs: &[ReadingRun]) -> Option<Nearest> {
+    if claim.verdict == Verdict::NotRun || claim.verdict == Verdict::Reproduced {
+        return None;
+    }
+    let outcomes: Vec<(&ReadingRun, &Outcome)> = runs
+        .iter()
+        .filter_map(|r| r.outcomes.get(&claim.id).map(|o| (r, o)))
+        .collect();
+    if outcomes
+        .iter()
+        .any(|(_, o)| o.verdict == Verdict::Reproduced)
+    {
+        return None;
+    }
+    let passed_default = claim.checks.iter().filter(|k| k.pass).count();
+    // The first of the most-passing readings (the readings' fixed order).
+    let best = outcomes
+        .iter()
+        .fold(None::<&(&ReadingRun, &Outcome)>, |acc, x| match acc {
+            Some(a) if a.1.passed >= x.1.passed => Some(a),
+            _ => Some(x),
+        });
+    Some(match best {
+        Some((r, o)) if o.passed > passed_default => Nearest {
+            reading: r.name.clone(),
+            passed: o.passed,
+            checks: o.checks,
+            off: o.off.clone(),
+        },
+        _ => Nearest {
+            reading: "default".into(),
+            passed: passed_default,
+            checks: claim.checks.len(),
+            off: claim.checks.iter().filter(|k| !k.pass).cloned().collect(),
+        },
+    })
 }
 
 /// One reading's run.
@@ -91,6 +149,7 @@ fn run_one(
                             verdict: c.verdict,
                             passed: c.checks.iter().filter(|k| k.pass).count(),
                             checks: c.checks.len(),
+                            off: c.checks.iter().filter(|k| !k.pass).cloned().collect(),
                         },
                     )
                 })
@@ -157,10 +216,12 @@ pub fn run(
     };
     let base: BTreeMap<&str, Verdict> =
         default.iter().map(|c| (c.id.as_str(), c.verdict)).collect();
-    let mut runs = Vec::new();
-    for r in &chosen {
-        runs.push(run_one(scenario, r, &res, speeds, defs, scratch));
-    }
+    // The readings side by side (each run's own sweeps are parallel too;
+    // rayon shares the cores between them), in the readings' order.
+    let mut runs: Vec<ReadingRun> = chosen
+        .par_iter()
+        .map(|r| run_one(scenario, r, &res, speeds, defs, scratch))
+        .collect();
     // The combination: the readings that help and harm nothing.
     let mut helpful: Vec<(usize, &Reading)> = Vec::new();
     for (run, r) in runs.iter().zip(&chosen) {
