@@ -5,7 +5,7 @@ use anyhow::Context;
 use geardyn::faults::Fault;
 use geardyn::geometry::Which;
 use geardyn::profile::ToothProfile;
-use geardyn_scenario::faults::collect;
+use geardyn_scenario::faults::collect_for;
 use geardyn_scenario::scenario::FaultToml;
 use geardyn_scenario::{run, FieldValue, Scenario, ScenarioError, BUILTIN_TOML};
 use pyo3::prelude::*;
@@ -181,7 +181,7 @@ pub fn faults_of(scenario: &Scenario, tables: &[String]) -> anyhow::Result<Vec<F
                 .map_err(|e| ScenarioError(format!("fault[{}]: {e}", offset + i)))
         })
         .collect::<Result<_, _>>()?;
-    Ok(collect(&scenario.faults, &flags)?)
+    Ok(collect_for(scenario, &flags)?)
 }
 
 /// Checks one fault table (JSON) on its own: its keys, required values for

@@ -11,7 +11,7 @@
 //! the key (`fault[i].q0_mm`, ...).
 
 use geardyn::faults::{
-    paper_crack_cases, Crack, CrackProfile, Fault, FaultGrowth, FaultedMesh, Spall,
+    paper_crack_cases, Crack, CrackProfile, CrackReference, Fault, FaultGrowth, FaultedMesh, Spall,
 };
 use geardyn::geometry::Which;
 
@@ -216,6 +216,7 @@ pub fn to_fault(f: &FaultToml, index: usize) -> Result<Fault, ScenarioError> {
                 tooth: *tooth,
                 angle: angle_deg.to_radians(),
                 profile,
+                reference: CrackReference::default(),
             }))
         }
         FaultToml::Spall {
@@ -247,6 +248,25 @@ pub fn collect(tables: &[FaultToml], flags: &[FaultToml]) -> Result<Vec<Fault>, 
         .collect()
 }
 
+/// `fault` with its crack percentage (a crack's) referred to `reference`.
+pub fn with_crack_reference(fault: Fault, reference: CrackReference) -> Fault {
+    match fault {
+        Fault::Crack(c) => Fault::Crack(c.with_reference(reference)),
+        other => other,
+    }
+}
+
+/// The faults of `scenario`: its `[[fault]]` tables, then `flags`, each
+/// crack's percentage referred to the scenario's
+/// `faults.crack_percentage_reference`.
+pub fn collect_for(scenario: &Scenario, flags: &[FaultToml]) -> Result<Vec<Fault>, ScenarioError> {
+    let r = scenario.fault_settings.crack_percentage_reference;
+    Ok(collect(&scenario.faults, flags)?
+        .into_iter()
+        .map(|f| with_crack_reference(f, r))
+        .collect())
+}
+
 /// The scenario's faults plus those given as `--crack` / `--spall` flags.
 pub fn from_scenario_and_flags(
     scenario: &Scenario,
@@ -260,7 +280,7 @@ pub fn from_scenario_and_flags(
     for s in spall_flags {
         flags.push(parse_spall(s)?);
     }
-    collect(&scenario.faults, &flags)
+    collect_for(scenario, &flags)
 }
 
 /// Which fault grows in a fault-evolution or severity study.
@@ -360,11 +380,16 @@ impl SeverityModel {
                 "the scenario's spall with its length set to the severity".to_string(),
             ),
             (None, Growing::Crack) => {
+                let r = scenario.fault_settings.crack_percentage_reference;
                 for (label, c) in paper_crack_cases(0).into_iter().skip(1) {
+                    let c = c.with_reference(r);
                     named.push((c.percentage(&pair), format!("Table 2 {label}"), Fault::Crack(c)));
                 }
+                let FaultGrowth::CrackPercentage(case6) = FaultGrowth::paper_crack() else {
+                    unreachable!("the paper's crack growth is a crack")
+                };
                 (
-                    FaultGrowth::paper_crack(),
+                    FaultGrowth::CrackPercentage(case6.with_reference(r)),
                     "pinion tooth 0, crack angle 60 deg: Table 2's exact case geometries at their own percentages, elsewhere Case 6's through shape (q0 : qe = 12 : 6) scaled to the percentage".to_string(),
                 )
             }
@@ -430,6 +455,49 @@ impl SeverityModel {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A crack of p % has the cracked area p % of the reference the
+    /// scenario names: with `B h_c` from the tooth profile here, the
+    /// growing crack's area over `B h_c` is `p / sin(nu)`, `p` and `2 p`
+    /// for the centre line, the half-section and the root section; and
+    /// Table 2's named cases keep their geometry, their percentages
+    /// scaling by the same ratios.
+    #[test]
+    fn the_crack_reference_sets_what_a_percentage_means() {
+        let pct = 20.0;
+        let mut case4 = Vec::new();
+        for (name, factor) in [
+            ("centre_line", 1.0 / 60f64.to_radians().sin()),
+            ("half_section", 1.0),
+            ("root_section", 2.0),
+        ] {
+            let s = Scenario::builtin()
+                .with_fields(&[(
+                    "faults.crack_percentage_reference".to_string(),
+                    Some(toml::Value::String(name.into())),
+                )])
+                .unwrap();
+            let m = SeverityModel::new(&s, Vec::new(), Growing::Crack).unwrap();
+            let Fault::Crack(c) = m.growth.fault(&m.pair, pct, "crack_pct").unwrap() else {
+                panic!("a crack")
+            };
+            let b = m.pair.pinion.face_width;
+            let profile = geardyn::profile::ToothProfile::new(&m.pair, Which::Pinion);
+            let h_c = profile.half_thickness(profile.y_root());
+            let ratio = c.profile.cracked_area(b) / (b * h_c);
+            assert!(
+                (ratio - pct / 100.0 * factor).abs() < 1e-9,
+                "{name}: {ratio}"
+            );
+            let named = m.named_severities();
+            case4.push((named[2].0, factor));
+        }
+        // The same case-4 geometry: percentage times reference is its area.
+        let area = case4[0].0 * case4[0].1;
+        for (p, f) in &case4 {
+            assert!((p * f - area).abs() < 1e-9 * area, "{case4:?}");
+        }
+    }
 
     #[test]
     fn crack_flags_parse_to_the_table_form_and_convert_to_si() {

@@ -46,11 +46,7 @@ impl Reading {
 
 /// Readings that need a setting geardyn does not have: name, NOTES.md
 /// point, and the setting it would take.
-pub const UNAVAILABLE: [(&str, &str, &str); 1] = [(
-    "crack_reference_area",
-    "Faults: the crack percentages of Table 2 point to a reference area of about 680 mm^2",
-    "the area that the crack percentage is referred to (face width times the crack length reaching the centre line, or another)",
-)];
+pub const UNAVAILABLE: [(&str, &str, &str); 0] = [];
 
 fn float(v: f64) -> toml::Value {
     toml::Value::Float(v)
@@ -101,7 +97,19 @@ pub fn readings(scenario: &Scenario) -> anyhow::Result<Vec<Reading>> {
     let damping_k = other("dynamics.mesh_damping_stiffness", "min", "mean")?;
     let damping_acts = other("dynamics.mesh_damping_acts", "in_contact", "always")?;
     let hertz_line = other("stiffness.hertz_contact_line", "axial", "inclined")?;
-    Ok(vec![
+    let crack_ref = scenario.field("faults.crack_percentage_reference")?;
+    let crack_reading = |name: &str, value: &str, area: &str| -> Option<Reading> {
+        (crack_ref.as_str() != Some(value)).then(|| Reading {
+            name: name.into(),
+            notes: "Faults: the crack percentages of Table 2 point to a reference area of about 680 mm^2",
+            description: format!("the crack percentage referred to {area}"),
+            changes: vec![(
+                "faults.crack_percentage_reference".into(),
+                toml::Value::String(value.into()),
+            )],
+        })
+    };
+    let mut all = vec![
         Reading {
             name: "torque_on_other_gear".into(),
             notes: "Dynamics: Table 1 lists 3500 N m for both gears; the FE section loads the driven gear",
@@ -177,7 +185,18 @@ pub fn readings(scenario: &Scenario) -> anyhow::Result<Vec<Reading>> {
                 float(scenario.pair.pinion.face_width_mm),
             )],
         },
-    ])
+    ];
+    all.extend(crack_reading(
+        "crack_pct_of_half_section",
+        "half_section",
+        "the half-section B h_c at the crack start (face width times the half-thickness)",
+    ));
+    all.extend(crack_reading(
+        "crack_pct_of_root_section",
+        "root_section",
+        "the whole root section 2 B h_c at the crack start",
+    ));
+    Ok(all)
 }
 
 #[cfg(test)]
@@ -200,7 +219,7 @@ mod tests {
         let base = Scenario::builtin();
         let before = leaves(&base);
         let rs = readings(&base).unwrap();
-        assert!(rs.len() >= 12);
+        assert!(rs.len() >= 14);
         let mut names = std::collections::BTreeSet::new();
         for r in &rs {
             assert!(names.insert(r.name.as_str()), "{} twice", r.name);

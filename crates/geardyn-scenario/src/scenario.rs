@@ -56,9 +56,23 @@ pub struct Scenario {
     /// Checked against the pinion's tooth count when a study uses them.
     #[serde(default)]
     pub indicators: GearMetricOptions,
+    /// `[faults]`: conventions of the fault descriptions.
+    #[serde(default, rename = "faults")]
+    pub fault_settings: FaultSettingsToml,
     /// Faults, each a `[[fault]]` table.
     #[serde(default, rename = "fault")]
     pub faults: Vec<FaultToml>,
+}
+
+/// `[faults]`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FaultSettingsToml {
+    /// What a crack percentage is referred to: `centre_line` (the default,
+    /// `B h_c / sin(nu)`) or `root_section` (`2 B h_c`);
+    /// [`geardyn::faults::CrackReference`].
+    #[serde(default)]
+    pub crack_percentage_reference: geardyn::faults::CrackReference,
 }
 
 /// `[pair]`.

@@ -6,7 +6,9 @@
 
 use std::time::Instant;
 
-use geardyn::faults::{crack_cases_study, paper_spall, spall_studies, Crack, Spall};
+use geardyn::faults::{
+    crack_cases_study, paper_spall, spall_studies, Crack, CrackReference, Spall,
+};
 use geardyn::geometry::{GearPair, Which};
 use geardyn::profile::ToothProfile;
 use geardyn::stiffness::{MeshModel, StiffnessParams};
@@ -32,7 +34,7 @@ fn main() -> geardyn::Result<()> {
         paper_spall(&pair).start * 1e3
     );
     let t = Instant::now();
-    let study = crack_cases_study(&pair, &model)?;
+    let study = crack_cases_study(&pair, &model, CrackReference::CentreLine)?;
     println!("crack cases: {:.1} ms", t.elapsed().as_secs_f64() * 1e3);
     for c in &study.cases {
         let (area, reference) = match &c.faults[0] {

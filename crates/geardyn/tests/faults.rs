@@ -27,6 +27,7 @@ fn setup(samples: usize) -> (GearPair, MeshModel) {
 
 fn crack(tooth: u32, q0_mm: f64, lc_mm: f64) -> Fault {
     Fault::Crack(Crack {
+        reference: Default::default(),
         gear: Which::Pinion,
         tooth,
         angle: 60f64.to_radians(),
@@ -81,12 +82,14 @@ fn zero_size_faults_reproduce_the_healthy_stiffness_exactly() {
     let zero = [
         crack(0, 0.0, 75.0),
         Fault::Crack(Crack {
+            reference: Default::default(),
             gear: Which::Pinion,
             tooth: 3,
             angle: 1.0,
             profile: CrackProfile::Through { q0: 0.0, qe: 0.0 },
         }),
         Fault::Crack(Crack {
+            reference: Default::default(),
             gear: Which::Pinion,
             tooth: 4,
             angle: 1.0,
@@ -188,6 +191,7 @@ fn a_fault_changes_k_only_while_its_tooth_is_in_contact() {
             Which::Gear,
             7,
             Fault::Crack(Crack {
+                reference: Default::default(),
                 gear: Which::Gear,
                 tooth: 7,
                 angle: 60f64.to_radians(),
@@ -356,6 +360,7 @@ fn cracked_section_compliances_match_a_direct_simpson_integration() {
     let p = ToothProfile::new(&pair, Which::Pinion);
     let nu = 60f64.to_radians();
     let crack = Crack {
+        reference: Default::default(),
         gear: Which::Pinion,
         tooth: 0,
         angle: nu,
@@ -473,6 +478,7 @@ fn crack_percentage_areas_match_the_integral_of_the_depth() {
     let nu: f64 = 0.9;
     let q = p.half_thickness(p.y_root()) / nu.sin();
     let full = Crack {
+        reference: Default::default(),
         gear: Which::Pinion,
         tooth: 0,
         angle: nu,
@@ -627,6 +633,7 @@ fn faults_out_of_range_are_rejected_naming_the_field() {
     assert_eq!(bad(crack(0, 8.0, 80.0)), "fault[0].lc_mm");
     assert_eq!(
         bad(Fault::Crack(Crack {
+            reference: Default::default(),
             gear: Which::Pinion,
             tooth: 0,
             angle: 0.0,
@@ -636,6 +643,7 @@ fn faults_out_of_range_are_rejected_naming_the_field() {
     );
     assert_eq!(
         bad(Fault::Crack(Crack {
+            reference: Default::default(),
             gear: Which::Gear,
             tooth: 40,
             angle: 1.0,
@@ -670,7 +678,7 @@ proptest! {
     ) {
         let (pair, model) = setup(360);
         let nu = nu.to_radians();
-        let mk = |profile| vec![Fault::Crack(Crack { gear: Which::Pinion, tooth: 0, angle: nu, profile })];
+        let mk = |profile| vec![Fault::Crack(Crack { reference: Default::default(), gear: Which::Pinion, tooth: 0, angle: nu, profile })];
         let small = mk(CrackProfile::NonThrough { q0: q0 * MM, length: lc * MM });
         let big = mk(CrackProfile::NonThrough { q0: (q0 + dq) * MM, length: (lc + dl).min(75.0) * MM });
         // Skip cracks whose tip leaves the tooth (rejected inputs).

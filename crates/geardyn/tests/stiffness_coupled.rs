@@ -552,6 +552,7 @@ fn faults_work_with_the_coupled_model() {
     let same = none.compute_coupled(&model, 1471.0).unwrap();
     assert_eq!(same.secant.values, healthy.secant.values);
     let crack = Fault::Crack(Crack {
+        reference: Default::default(),
         gear: Which::Pinion,
         tooth: 0,
         angle: std::f64::consts::PI / 3.0,

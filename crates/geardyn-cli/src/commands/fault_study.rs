@@ -57,8 +57,17 @@ pub fn run(scenario: &Scenario, kind: StudyKind, out: &Path) -> Result<()> {
         StudyKind::Crack => {
             let percentages: Vec<f64> = (0..=39).map(|i| 2.0 * i as f64).collect();
             vec![
-                crack_cases_study(&pair, &model)?,
-                crack_percentage_sweep(&pair, &model, &percentages)?,
+                crack_cases_study(
+                    &pair,
+                    &model,
+                    scenario.fault_settings.crack_percentage_reference,
+                )?,
+                crack_percentage_sweep(
+                    &pair,
+                    &model,
+                    &percentages,
+                    scenario.fault_settings.crack_percentage_reference,
+                )?,
             ]
         }
         StudyKind::Spall => spall_studies(&pair, &model)?,

@@ -183,6 +183,29 @@ impl CrackProfile {
     }
 }
 
+/// The area a crack percentage is referred to ([`Crack::percentage`]). The
+/// seed paper defines the percentage as "the ratio of the cracked area to
+/// the total cross-sectional area" and names no section (NOTES.md,
+/// "Faults"); with `B` the face width of the cracked gear, `h_c` the
+/// half-thickness at the crack start and `nu` the crack angle:
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CrackReference {
+    /// `B h_c / sin(nu)`: the face width times a straight crack from the
+    /// start point to the tooth centre line (100 % reaches the centre line
+    /// all across the width; the default).
+    #[default]
+    CentreLine,
+    /// `B h_c`: the half-section on the loaded side of the centre line at
+    /// the crack start, perpendicular to it (100 % would be a crack of
+    /// area `B h_c`).
+    HalfSection,
+    /// `2 B h_c`: the tooth's whole cross-section at the crack start, the
+    /// root chord times the face width (the literal "total cross-sectional
+    /// area"; 100 % would cut the tooth off at the angle 90 deg).
+    RootSection,
+}
+
 /// A straight root crack on one tooth (seed paper, crack model; Tian 2004;
 /// Chen and Shao 2011).
 ///
@@ -206,6 +229,9 @@ pub struct Crack {
     pub angle: f64,
     /// Depth along the face width.
     pub profile: CrackProfile,
+    /// What [`Crack::percentage`] is referred to (default: the centre line).
+    #[serde(default)]
+    pub reference: CrackReference,
 }
 
 /// The crack geometry of one slice, ready to give sections.
@@ -252,10 +278,10 @@ impl Crack {
     }
 
     /// Crack percentage: cracked area `int q(z) dz` over the reference area
-    /// `B h_c / sin(nu)`, the face width of the cracked gear times the
-    /// length of a straight crack from the start point to the tooth centre
-    /// line (100 % = a crack reaching the centre line all across the
-    /// width). The seed paper defines the percentage as "the ratio of the
+    /// of [`Crack::reference`], by default `B h_c / sin(nu)`, the face width
+    /// of the cracked gear times the length of a straight crack from the
+    /// start point to the tooth centre line (100 % = a crack reaching the
+    /// centre line all across the width). The seed paper defines the percentage as "the ratio of the
     /// cracked area to the total cross-sectional area" without saying which
     /// section; see the module docs for how this reference compares with
     /// its Table 2.
@@ -302,7 +328,18 @@ impl Crack {
         let b = pair.gear_geometry(self.gear).face_width;
         let profile = ToothProfile::new(pair, self.gear);
         let (h_c, _) = Crack::start(&profile);
-        (self.profile.cracked_area(b), b * h_c / self.angle.sin())
+        let reference = match self.reference {
+            CrackReference::CentreLine => b * h_c / self.angle.sin(),
+            CrackReference::HalfSection => b * h_c,
+            CrackReference::RootSection => 2.0 * b * h_c,
+        };
+        (self.profile.cracked_area(b), reference)
+    }
+
+    /// This crack with its percentage referred to `reference` (the same
+    /// geometry).
+    pub fn with_reference(self, reference: CrackReference) -> Crack {
+        Crack { reference, ..self }
     }
 
     /// Checks the crack against the pair: tooth index, angle, profile, and

@@ -82,7 +82,7 @@ mod spall;
 mod studies;
 
 pub use self::assembly::{Fault, FaultedMesh, StiffnessReduction};
-pub use self::crack::{Crack, CrackProfile};
+pub use self::crack::{Crack, CrackProfile, CrackReference};
 pub use self::spall::Spall;
 pub use self::studies::{
     crack_cases_study, crack_percentage_sweep, paper_crack_cases, paper_spall, spall_studies,

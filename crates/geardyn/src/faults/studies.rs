@@ -4,7 +4,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use super::assembly::{Fault, FaultedMesh, StiffnessReduction};
-use super::crack::{Crack, CrackProfile};
+use super::crack::{Crack, CrackProfile, CrackReference};
 use super::spall::Spall;
 use crate::error::Result;
 use crate::geometry::{GearPair, Which};
@@ -78,6 +78,7 @@ pub fn paper_crack_cases(tooth: u32) -> Vec<(String, Crack)> {
                 tooth,
                 angle: nu,
                 profile,
+                reference: CrackReference::CentreLine,
             },
         )
     })
@@ -123,11 +124,18 @@ fn run_cases(
 }
 
 /// The six crack cases of Table 2 ([`paper_crack_cases`] on pinion tooth 0);
-/// the case value is the crack percentage [%].
-pub fn crack_cases_study(pair: &GearPair, model: &MeshModel) -> Result<FaultStudy> {
+/// the case value is the crack percentage [%] referred to `reference`.
+pub fn crack_cases_study(
+    pair: &GearPair,
+    model: &MeshModel,
+    reference: CrackReference,
+) -> Result<FaultStudy> {
     let cases = paper_crack_cases(0)
         .into_iter()
-        .map(|(l, c)| (l, c.percentage(pair), vec![Fault::Crack(c)]))
+        .map(|(l, c)| {
+            let c = c.with_reference(reference);
+            (l, c.percentage(pair), vec![Fault::Crack(c)])
+        })
         .collect();
     run_cases(
         pair,
@@ -141,8 +149,8 @@ pub fn crack_cases_study(pair: &GearPair, model: &MeshModel) -> Result<FaultStud
 
 /// The fine sweep of crack percentage: for each `percentages[i]` [%], the
 /// Case 6 crack (through, `q0 : qe = 12 : 6`, 60 deg, pinion tooth 0) with
-/// both depths scaled so that [`Crack::percentage`] equals it (the
-/// percentage is linear in the depth scale).
+/// both depths scaled so that [`Crack::percentage`], referred to
+/// `reference`, equals it (the percentage is linear in the depth scale).
 ///
 /// # Errors
 /// [`Error::InvalidInput`](crate::Error::InvalidInput) for a negative percentage, or one whose crack tip
@@ -151,8 +159,10 @@ pub fn crack_percentage_sweep(
     pair: &GearPair,
     model: &MeshModel,
     percentages: &[f64],
+    reference: CrackReference,
 ) -> Result<FaultStudy> {
     let (_, case6) = paper_crack_cases(0).remove(5);
+    let case6 = case6.with_reference(reference);
     let mut cases = Vec::with_capacity(percentages.len());
     for (i, &p) in percentages.iter().enumerate() {
         let c = case6.with_percentage(pair, p, &format!("crack_percentage[{i}]"))?;

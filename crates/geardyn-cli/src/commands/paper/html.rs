@@ -342,6 +342,23 @@ fn readings_table(verdicts: &[ClaimResult], runs: &[ReadingRun]) -> String {
         }
     }
     s.push_str("</table>\n");
+    let helpful = super::readings::helpful(runs, verdicts);
+    let _ = writeln!(
+        s,
+        "<p>{} The default reading stays as it is: at each point it is the reading the paper's own text supports (the formula as printed, the load of its FE section, Table 3's values as given; each choice is argued in the scenario file's comments and in shared/seed/NOTES.md), and a reading that reproduces more claims is no evidence that the paper meant it, since it may compensate for another difference.</p>",
+        if helpful.is_empty() {
+            "No reading turns a claim to a better verdict without turning another to a worse one.".to_string()
+        } else {
+            format!(
+                "Readings that turn at least one claim to a better verdict and none to a worse one: {}.",
+                helpful
+                    .iter()
+                    .map(|(n, name)| format!("{} ({n} claim{})", esc(name), if *n == 1 { "" } else { "s" }))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
+        }
+    );
     if !none.is_empty() {
         let _ = writeln!(
             s,

@@ -606,7 +606,11 @@ fn build(
             &data.join("fault_stiffness_spall"),
         )?;
         Ok((
-            crack_cases_study(&pair, &model)?,
+            crack_cases_study(
+                &pair,
+                &model,
+                scenario.fault_settings.crack_percentage_reference,
+            )?,
             spall_studies(&pair, &model)?,
         ))
     })?;

@@ -194,6 +194,34 @@ pub fn parse(scenario: &Scenario, list: &str) -> Result<Vec<String>> {
     Ok(only)
 }
 
+/// The readings of `runs` that turn at least one claim to a better verdict
+/// than `default` and none to a worse one, with the number they improve,
+/// in the order of `runs`.
+pub fn helpful(runs: &[ReadingRun], default: &[ClaimResult]) -> Vec<(usize, String)> {
+    let base: BTreeMap<&str, Verdict> =
+        default.iter().map(|c| (c.id.as_str(), c.verdict)).collect();
+    let mut out = Vec::new();
+    for run in runs {
+        if run.error.is_some() || run.name.starts_with("combined:") {
+            continue;
+        }
+        let delta: Vec<i32> = run
+            .outcomes
+            .iter()
+            .filter_map(|(id, o)| {
+                base.get(id.as_str())
+                    .filter(|v| **v != Verdict::NotRun && o.verdict != Verdict::NotRun)
+                    .map(|v| rank(o.verdict) - rank(*v))
+            })
+            .collect();
+        let better = delta.iter().filter(|d| **d > 0).count();
+        if better > 0 && delta.iter().all(|d| *d >= 0) {
+            out.push((better, run.name.clone()));
+        }
+    }
+    out
+}
+
 /// Runs the readings named in `only` (all when empty) and their
 /// combination, against the default reading's `default` verdicts.
 pub fn run(
@@ -214,8 +242,6 @@ pub fn run(
         fe_positions: 0,
         ..*res
     };
-    let base: BTreeMap<&str, Verdict> =
-        default.iter().map(|c| (c.id.as_str(), c.verdict)).collect();
     // The readings side by side (each run's own sweeps are parallel too;
     // rayon shares the cores between them), in the readings' order.
     let mut runs: Vec<ReadingRun> = chosen
@@ -223,25 +249,11 @@ pub fn run(
         .map(|r| run_one(scenario, r, &res, speeds, defs, scratch))
         .collect();
     // The combination: the readings that help and harm nothing.
-    let mut helpful: Vec<(usize, &Reading)> = Vec::new();
-    for (run, r) in runs.iter().zip(&chosen) {
-        if run.error.is_some() {
-            continue;
-        }
-        let delta: Vec<i32> = run
-            .outcomes
-            .iter()
-            .filter_map(|(id, o)| {
-                base.get(id.as_str())
-                    .filter(|v| **v != Verdict::NotRun && o.verdict != Verdict::NotRun)
-                    .map(|v| rank(o.verdict) - rank(*v))
-            })
-            .collect();
-        let better = delta.iter().filter(|d| **d > 0).count();
-        if better > 0 && delta.iter().all(|d| *d >= 0) {
-            helpful.push((better, r));
-        }
-    }
+    let helpful_names = helpful(&runs, default);
+    let mut helpful: Vec<(usize, &Reading)> = helpful_names
+        .iter()
+        .filter_map(|(n, name)| chosen.iter().find(|r| r.name == *name).map(|r| (*n, *r)))
+        .collect();
     helpful.sort_by_key(|h| std::cmp::Reverse(h.0));
     let mut combined: Vec<(String, toml::Value)> = Vec::new();
     let mut names = Vec::new();
