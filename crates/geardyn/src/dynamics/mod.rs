@@ -86,12 +86,14 @@
 //!   dimensionless form.
 
 mod benchmark;
+mod lanes;
 mod model;
 mod params;
 mod relative;
 mod simulate;
 
 pub use self::benchmark::{Rk4Benchmark, BENCHMARK_RPM};
+pub use self::lanes::{GearLanes, LaneExcitation, TANGENT_STATES};
 pub use self::model::{
     Energy, GearDynamics, LinearMatrices, MeshExcitation, DOF, FALLBACK_LENGTH_SCALE, STATES,
 };

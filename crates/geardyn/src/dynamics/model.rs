@@ -9,7 +9,7 @@ use crate::stiffness::{MeshStiffness, StiffnessFit, StiffnessFitKind};
 
 /// 1.5 * 2^52: adding and subtracting it rounds a float below 2^51 in
 /// magnitude to the nearest integer (ties to even), in the float unit.
-const ROUND: f64 = 6_755_399_441_055_744.0;
+pub(super) const ROUND: f64 = 6_755_399_441_055_744.0;
 
 /// Number of generalized coordinates (y1, z1, theta1, y2, z2, theta2).
 pub const DOF: usize = 6;
@@ -801,6 +801,56 @@ impl GearDynamics {
     }
 }
 
+/// The numbers the right-hand side of one [`GearDynamics`] is made of, for
+/// the lane step of [`super::lanes`] (which must compute with exactly these).
+pub(super) struct RhsCoefficients<'a> {
+    pub(super) table: &'a [[f64; 2]],
+    pub(super) samples_f64: f64,
+    pub(super) rev_rate: f64,
+    pub(super) mesh_angle_per_rev: f64,
+    pub(super) te_phase: f64,
+    pub(super) te0: f64,
+    pub(super) te1: f64,
+    pub(super) te_freq: f64,
+    pub(super) bhat: f64,
+    pub(super) zeta_m: f64,
+    pub(super) zeta_gap: f64,
+    pub(super) w: [f64; DOF],
+    pub(super) wm: [f64; DOF],
+    pub(super) a: [f64; DOF],
+    pub(super) d: [f64; DOF],
+    pub(super) g: [f64; DOF],
+}
+
+impl GearDynamics {
+    /// The coefficients of the right-hand side, or `None` for a stiffness
+    /// evaluated by a fit other than the linear table (the lane step covers
+    /// the table only).
+    pub(super) fn rhs_coefficients(&self) -> Option<RhsCoefficients<'_>> {
+        let Kappa::Table(table) = &self.kappa else {
+            return None;
+        };
+        Some(RhsCoefficients {
+            table,
+            samples_f64: self.samples_f64,
+            rev_rate: self.rev_rate,
+            mesh_angle_per_rev: self.mesh_angle_per_rev,
+            te_phase: self.te_phase,
+            te0: self.te0,
+            te1: self.te1,
+            te_freq: self.te_freq,
+            bhat: self.bhat,
+            zeta_m: self.zeta_m,
+            zeta_gap: self.zeta_gap,
+            w: self.w,
+            wm: self.wm,
+            a: self.a,
+            d: self.d,
+            g: self.g,
+        })
+    }
+}
+
 /// The reduced (relative-rotation) system of [`crate::dynamics::RelativeDynamics`].
 impl GearDynamics {
     /// `(Lambda, Lambda')` of the reduced state
@@ -894,6 +944,23 @@ impl ForcedSystem for GearDynamics {
     }
 }
 
+// The constants of `sin_cos` (see there), shared with the lane step of
+// `super::lanes`.
+pub(super) const PIO2_HI: f64 = 1.570_796_326_734_125_6;
+pub(super) const PIO2_LO: f64 = 6.077_100_506_506_192e-11;
+pub(super) const S1: f64 = -1.666_666_666_666_663_2e-1;
+pub(super) const S2: f64 = 8.333_333_333_322_49e-3;
+pub(super) const S3: f64 = -1.984_126_982_985_795e-4;
+pub(super) const S4: f64 = 2.755_731_370_707_006_8e-6;
+pub(super) const S5: f64 = -2.505_076_025_340_686_3e-8;
+pub(super) const S6: f64 = 1.589_690_995_211_55e-10;
+pub(super) const C1: f64 = 4.166_666_666_666_66e-2;
+pub(super) const C2: f64 = -1.388_888_888_887_411e-3;
+pub(super) const C3: f64 = 2.480_158_728_947_673e-5;
+pub(super) const C4: f64 = -2.755_731_435_139_066_3e-7;
+pub(super) const C5: f64 = 2.087_572_321_298_175e-9;
+pub(super) const C6: f64 = -1.135_964_755_778_819_5e-11;
+
 /// `(sin x, cos x)` for the transmission-error phase, `|x|` up to about
 /// 1e5 rad (here below `2 pi (z1 + 1)`).
 ///
@@ -906,21 +973,7 @@ impl ForcedSystem for GearDynamics {
 /// calls took 40 % of an RK4 step; the unit test compares it with
 /// `f64::sin_cos`.
 #[inline(always)]
-fn sin_cos(x: f64) -> (f64, f64) {
-    const PIO2_HI: f64 = 1.570_796_326_734_125_6;
-    const PIO2_LO: f64 = 6.077_100_506_506_192e-11;
-    const S1: f64 = -1.666_666_666_666_663_2e-1;
-    const S2: f64 = 8.333_333_333_322_49e-3;
-    const S3: f64 = -1.984_126_982_985_795e-4;
-    const S4: f64 = 2.755_731_370_707_006_8e-6;
-    const S5: f64 = -2.505_076_025_340_686_3e-8;
-    const S6: f64 = 1.589_690_995_211_55e-10;
-    const C1: f64 = 4.166_666_666_666_66e-2;
-    const C2: f64 = -1.388_888_888_887_411e-3;
-    const C3: f64 = 2.480_158_728_947_673e-5;
-    const C4: f64 = -2.755_731_435_139_066_3e-7;
-    const C5: f64 = 2.087_572_321_298_175e-9;
-    const C6: f64 = -1.135_964_755_778_819_5e-11;
+pub(super) fn sin_cos(x: f64) -> (f64, f64) {
     let shifted = x * std::f64::consts::FRAC_2_PI + ROUND;
     let kf = shifted - ROUND;
     // Quadrant: the low bits of the rounded integer, read from the mantissa

@@ -43,6 +43,23 @@ pub const RELATIVE_STATES: usize = 10;
 /// Index of each reduced coordinate in the full state (`D` sits at `P1`, `P2 = 0`).
 const FULL_INDEX: [usize; 5] = [0, 1, 3, 4, 2];
 
+/// The reduced coefficients `[w_r, wm_r, a_r, d_r]` of `model` (see
+/// [`RelativeDynamics`]): `w_r = [w_1, w_2, w_4, w_5, w_3]`,
+/// `wm_r = [wm_1, wm_2, wm_4, wm_5, wm_3 - wm_6]`, and `a`, `d` picked the
+/// same way with no bearing on the relative rotation.
+pub(super) fn reduced_coefficients(model: &GearDynamics) -> [[f64; 5]; 4] {
+    let (w, wm, a, d) = model.coefficients();
+    let pick = |v: &[f64; DOF]| std::array::from_fn(|i| v[FULL_INDEX[i]]);
+    let mut wmr: [f64; 5] = pick(wm);
+    wmr[4] = wm[2] - wm[5];
+    let mut ar: [f64; 5] = pick(a);
+    let mut dr: [f64; 5] = pick(d);
+    // No bearing on the rotations (a_3 = a_6 = d_3 = d_6 = 0 by construction).
+    ar[4] = 0.0;
+    dr[4] = 0.0;
+    [pick(w), wmr, ar, dr]
+}
+
 /// The 6-DOF model in relative rotation (see the module documentation): an
 /// [`OdeSystem`] of [`RELATIVE_STATES`] dimensionless states with an analytic
 /// Jacobian.
@@ -60,22 +77,8 @@ pub struct RelativeDynamics {
 impl RelativeDynamics {
     /// Wraps `model`.
     pub fn new(model: GearDynamics) -> Self {
-        let (w, wm, a, d) = model.coefficients();
-        let pick = |v: &[f64; DOF]| std::array::from_fn(|i| v[FULL_INDEX[i]]);
-        let mut wmr: [f64; 5] = pick(wm);
-        wmr[4] = wm[2] - wm[5];
-        let mut ar: [f64; 5] = pick(a);
-        let mut dr: [f64; 5] = pick(d);
-        // No bearing on the rotations (a_3 = a_6 = d_3 = d_6 = 0 by construction).
-        ar[4] = 0.0;
-        dr[4] = 0.0;
-        RelativeDynamics {
-            w: pick(w),
-            wm: wmr,
-            a: ar,
-            d: dr,
-            model,
-        }
+        let [w, wm, a, d] = reduced_coefficients(&model);
+        RelativeDynamics { w, wm, a, d, model }
     }
 
     /// The full model.

@@ -16,6 +16,7 @@
 //!   cross-check the fixed-step results.
 
 mod adaptive;
+pub mod lanes;
 mod rk4;
 
 pub use self::adaptive::{integrate_adaptive, AdaptiveMethod, AdaptiveParams, AdaptiveStats};

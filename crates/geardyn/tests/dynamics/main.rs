@@ -10,6 +10,7 @@ mod convergence;
 mod damping;
 mod energy;
 mod errors;
+mod lanes;
 mod linear;
 mod model;
 mod statics;

@@ -1,0 +1,342 @@
+//! Four gear models integrated together, one trajectory per SIMD lane.
+//!
+//! [`GearLanes`] holds up to [`LANES`] [`GearDynamics`] models (speeds or
+//! parameter values of one grid: every coefficient may differ from lane to
+//! lane, and so may the stiffness table) with each coefficient as an
+//! [`F64x4`], and evaluates the right-hand sides of the full model
+//! ([`GearDynamics`], 12 states), the reduced model
+//! ([`super::RelativeDynamics`], 10 states) and the reduced model with its
+//! tangent vector (the variational equations of the Lyapunov exponent,
+//! 20 states) for the four lanes in one instruction stream (layout and
+//! instruction sets: [`crate::ode::lanes`]).
+//!
+//! # Same numbers as the scalar path
+//! Every lane performs the operations of the scalar code in the same order:
+//! the revolution fraction and the table index by the `1.5 * 2^52` rounding
+//! of `GearDynamics::excitation`, the Cody-Waite reduction and the fdlibm
+//! polynomials of its `sin_cos`, `Lambda` summed as in `mesh_lambda`, the
+//! dead zone `max(L - b, 0) + min(L + b, 0)`, the mesh damping `zeta_m` in
+//! contact and `zeta_gap` in the backlash, the reduced right-hand side of
+//! `eval_relative` and the `J v` of `RelativeDynamics::rhs_tangent`
+//! (dot products summed from 0 in index order). The branches of the scalar
+//! code are selects here (a compare and a blend per lane): the contact test
+//! `|Lambda| > b_hat` picks the damping and the tangent slope, and the
+//! quadrant of the phase picks the signs and order of sine and cosine.
+//! The stiffness lookup computes the index in the lanes and loads each
+//! lane's pair `[kappa_i, kappa_(i+1) - kappa_i]` from its own table (a
+//! gather: four loads), the interpolation again in the lanes. Hence each
+//! lane gives the scalar step's state to the bit; `tests/dynamics/lanes.rs`
+//! asserts equality over long runs in contact, impact and back-side
+//! regimes, under every damping setting and both TE projections.
+//!
+//! # Settings covered
+//! Everything the scalar right-hand side reads: [`super::DampingGap`],
+//! [`super::DampingStiffness`] and [`super::TeProjection`] are folded into
+//! the coefficients (`zeta_gap`, `zeta_m`, `te0`, `te1`) the lanes use. A
+//! stiffness evaluated by a Fourier fit ([`crate::stiffness::StiffnessFitKind`]
+//! other than `Linear`) is not covered: [`GearLanes::new`] returns `None`
+//! and the callers integrate such models with the scalar step.
+
+use super::model::{
+    GearDynamics, C1, C2, C3, C4, C5, C6, DOF, PIO2_HI, PIO2_LO, ROUND, S1, S2, S3, S4, S5, S6,
+    STATES,
+};
+use super::relative::{reduced_coefficients, RELATIVE_STATES};
+use crate::ode::lanes::{rk4_lanes, F64x4, LaneNode, LANES};
+
+/// States of the reduced model with its tangent vector, `z = (r, v)`.
+pub const TANGENT_STATES: usize = 2 * RELATIVE_STATES;
+
+/// The time-only part of the right-hand side in the four lanes (the lane
+/// form of [`super::MeshExcitation`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LaneExcitation {
+    /// `K / k_m`.
+    pub kappa: F64x4,
+    /// `e_p / b_s`.
+    pub te: F64x4,
+    /// Its tau-derivative.
+    pub te_rate: F64x4,
+}
+
+/// Up to four gear models in SIMD lanes (see the module documentation).
+#[derive(Debug, Clone)]
+pub struct GearLanes<'a> {
+    lanes: usize,
+    tables: [&'a [[f64; 2]]; LANES],
+    samples_f64: F64x4,
+    rev_rate: F64x4,
+    mesh_angle_per_rev: F64x4,
+    te_phase: F64x4,
+    te0: F64x4,
+    te1: F64x4,
+    /// `(-te1) te_freq`, as the scalar `-self.te1 * self.te_freq` rounds it.
+    neg_te1_freq: F64x4,
+    bhat: F64x4,
+    zeta_m: F64x4,
+    zeta_gap: F64x4,
+    st: F64x4,
+    a: [F64x4; DOF],
+    d: [F64x4; DOF],
+    wm: [F64x4; DOF],
+    g: [F64x4; DOF],
+    // Reduced coefficients (RelativeDynamics).
+    rw: [F64x4; 5],
+    rwm: [F64x4; 5],
+    ra: [F64x4; 5],
+    rd: [F64x4; 5],
+}
+
+impl<'a> GearLanes<'a> {
+    /// The models `models` (1 to [`LANES`]) in lanes; a batch of fewer
+    /// models fills the remaining lanes with the last one (their results
+    /// are to be ignored). `None` for an empty or too long list, or when a
+    /// model's stiffness is a Fourier fit (not covered: use the scalar step).
+    pub fn new(models: &[&'a GearDynamics]) -> Option<Self> {
+        if models.is_empty() || models.len() > LANES {
+            return None;
+        }
+        let c: Vec<_> = (0..LANES)
+            .map(|l| models[l.min(models.len() - 1)].rhs_coefficients())
+            .collect::<Option<_>>()?;
+        let red: Vec<[[f64; 5]; 4]> = (0..LANES)
+            .map(|l| reduced_coefficients(models[l.min(models.len() - 1)]))
+            .collect();
+        let v = |f: &dyn Fn(usize) -> f64| F64x4::from_fn(f);
+        let arr6 = |f: &dyn Fn(usize, usize) -> f64| -> [F64x4; DOF] {
+            std::array::from_fn(|j| F64x4::from_fn(|l| f(l, j)))
+        };
+        let arr5 = |k: usize| -> [F64x4; 5] {
+            std::array::from_fn(|j| F64x4::from_fn(|l| red[l][k][j]))
+        };
+        Some(GearLanes {
+            lanes: models.len(),
+            tables: std::array::from_fn(|l| c[l].table),
+            samples_f64: v(&|l| c[l].samples_f64),
+            rev_rate: v(&|l| c[l].rev_rate),
+            mesh_angle_per_rev: v(&|l| c[l].mesh_angle_per_rev),
+            te_phase: v(&|l| c[l].te_phase),
+            te0: v(&|l| c[l].te0),
+            te1: v(&|l| c[l].te1),
+            neg_te1_freq: v(&|l| -c[l].te1 * c[l].te_freq),
+            bhat: v(&|l| c[l].bhat),
+            zeta_m: v(&|l| c[l].zeta_m),
+            zeta_gap: v(&|l| c[l].zeta_gap),
+            st: v(&|l| c[l].w[1]),
+            a: arr6(&|l, j| c[l].a[j]),
+            d: arr6(&|l, j| c[l].d[j]),
+            wm: arr6(&|l, j| c[l].wm[j]),
+            g: arr6(&|l, j| c[l].g[j]),
+            rw: arr5(0),
+            rwm: arr5(1),
+            ra: arr5(2),
+            rd: arr5(3),
+        })
+    }
+
+    /// Number of models given to [`GearLanes::new`] (the lanes that count).
+    pub fn lanes(&self) -> usize {
+        self.lanes
+    }
+
+    /// The excitation of every lane at its time `tau` (the lane form of
+    /// [`GearDynamics::excitation`], the same operations per lane).
+    #[inline(always)]
+    pub fn excitation(&self, tau: F64x4) -> LaneExcitation {
+        let one = F64x4::splat(1.0);
+        let half = F64x4::splat(0.5);
+        let round = F64x4::splat(ROUND);
+        let r = tau * self.rev_rate;
+        let f = r - ((r - half + round) - round);
+        let frac = f.ge_select(one, f - one, f);
+        let s = frac * self.samples_f64;
+        let bits = (s - half + round).to_bits();
+        let (mut i_f, mut k, mut slope) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+        for l in 0..LANES {
+            let t = self.tables[l];
+            let i = (bits[l] as u32 as usize).min(t.len() - 1);
+            i_f[l] = i as f64;
+            [k[l], slope[l]] = t[i];
+        }
+        let w = s - F64x4(i_f);
+        let kappa = F64x4(k) + w * F64x4(slope);
+        let (sn, cs) = sin_cos(self.mesh_angle_per_rev * frac + self.te_phase);
+        LaneExcitation {
+            kappa,
+            te: self.te0 + self.te1 * cs,
+            te_rate: self.neg_te1_freq * sn,
+        }
+    }
+
+    /// `Phi = kappa f_hat(L) + zeta(L) L'` and the contact slope
+    /// `kappa f_hat'(L)` and damping `zeta(L)` in effect.
+    #[inline(always)]
+    fn mesh(&self, exc: &LaneExcitation, l: F64x4, dl: F64x4) -> (F64x4, F64x4, F64x4) {
+        let zero = F64x4::splat(0.0);
+        let dead = (l - self.bhat).max(zero) + (l + self.bhat).min(zero);
+        let contact = l.abs();
+        let zeta = contact.gt_select(self.bhat, self.zeta_m, self.zeta_gap);
+        let slope = contact.gt_select(self.bhat, exc.kappa, zero);
+        (exc.kappa * dead + zeta * dl, slope, zeta)
+    }
+
+    /// `dx/dtau` of the full model (12 states) for the excitation `exc`.
+    #[inline(always)]
+    pub fn eval_full(&self, exc: &LaneExcitation, x: &[F64x4; STATES], dx: &mut [F64x4; STATES]) {
+        let st = self.st;
+        let l = ((x[0] - x[3]) + (x[2] - x[5]) - exc.te) + st * (x[1] - x[4]);
+        let dl = ((x[6] - x[9]) + (x[8] - x[11]) - exc.te_rate) + st * (x[7] - x[10]);
+        let (phi, _, _) = self.mesh(exc, l, dl);
+        dx[..DOF].copy_from_slice(&x[DOF..]);
+        for j in [0, 1, 3, 4] {
+            dx[DOF + j] = -self.a[j] * x[j] - self.d[j] * x[DOF + j] - self.wm[j] * phi;
+        }
+        for j in [2, 5] {
+            dx[DOF + j] = self.g[j] - self.wm[j] * phi;
+        }
+    }
+
+    /// `dr/dtau` of the reduced model (10 states) for the excitation `exc`;
+    /// returns the contact slope and damping (`dPhi/dL`, `dPhi/dL'`).
+    #[inline(always)]
+    pub fn eval_relative(
+        &self,
+        exc: &LaneExcitation,
+        r: &[F64x4],
+        dr: &mut [F64x4],
+    ) -> (F64x4, F64x4) {
+        let st = self.st;
+        let l = ((r[0] - r[2]) + r[4] - exc.te) + st * (r[1] - r[3]);
+        let dl = ((r[5] - r[7]) + r[9] - exc.te_rate) + st * (r[6] - r[8]);
+        let (phi, slope, zeta) = self.mesh(exc, l, dl);
+        dr[..5].copy_from_slice(&r[5..10]);
+        for (i, j) in [0, 1, 3, 4].into_iter().enumerate() {
+            dr[5 + i] = -self.a[j] * r[i] - self.d[j] * r[5 + i] - self.wm[j] * phi;
+        }
+        dr[9] = (self.g[2] - self.wm[2] * phi) - (self.g[5] - self.wm[5] * phi);
+        (slope, zeta)
+    }
+
+    /// `dz/dtau` of the reduced model with its tangent vector
+    /// (`z = (r, v)`, `v' = J v` as `RelativeDynamics::rhs_tangent` forms it).
+    #[inline(always)]
+    pub fn eval_tangent(
+        &self,
+        exc: &LaneExcitation,
+        z: &[F64x4; TANGENT_STATES],
+        dz: &mut [F64x4; TANGENT_STATES],
+    ) {
+        let (r, v) = z.split_at(RELATIVE_STATES);
+        let (dr, jv) = dz.split_at_mut(RELATIVE_STATES);
+        let (slope, zeta) = self.eval_relative(exc, r, dr);
+        let (mut wq, mut wr) = (F64x4::splat(0.0), F64x4::splat(0.0));
+        for k in 0..5 {
+            wq = wq + self.rw[k] * v[k];
+            wr = wr + self.rw[k] * v[5 + k];
+        }
+        let coupling = slope * wq + zeta * wr;
+        jv[..5].copy_from_slice(&v[5..10]);
+        for i in 0..5 {
+            jv[5 + i] = -self.ra[i] * v[i] - self.rd[i] * v[5 + i] - self.rwm[i] * coupling;
+        }
+    }
+
+    /// The three excitations of an RK4 step from the times `t`: at `t`,
+    /// `t + h/2` and `t + h`, the times computed as the scalar step does.
+    #[inline(always)]
+    fn nodes(&self, t: F64x4, h: F64x4) -> [LaneExcitation; 3] {
+        let half = F64x4::splat(0.5) * h;
+        [
+            self.excitation(t),
+            self.excitation(t + half),
+            self.excitation(t + h),
+        ]
+    }
+
+    /// One RK4 step of the full model from the times `t` with steps `h`
+    /// (per lane): the step of [`crate::ode::rk4_step`] (and of
+    /// [`crate::ode::Rk4::step`]) on [`GearDynamics`], per lane.
+    #[inline(always)]
+    pub fn step_full(&self, t: F64x4, x: &mut [F64x4; STATES], h: F64x4) {
+        let e = self.nodes(t, h);
+        rk4_lanes(x, h, |n, y, k| self.eval_full(&e[node(n)], y, k));
+    }
+
+    /// [`GearLanes::step_full`] carrying the excitation at the end of the
+    /// step to the start of the next, as [`crate::ode::rk4_step_forced`]
+    /// does: `exc` holds the excitation at `t` on entry and at `t + h` on
+    /// return, and `t` is advanced by `t += h`. Two excitations per step.
+    #[inline(always)]
+    pub fn step_full_forced(
+        &self,
+        t: &mut F64x4,
+        x: &mut [F64x4; STATES],
+        h: F64x4,
+        exc: &mut LaneExcitation,
+    ) {
+        let half = F64x4::splat(0.5) * h;
+        let e = [*exc, self.excitation(*t + half), self.excitation(*t + h)];
+        rk4_lanes(x, h, |n, y, k| self.eval_full(&e[node(n)], y, k));
+        *exc = e[2];
+        *t = *t + h;
+    }
+
+    /// One RK4 step of the reduced model ([`super::RelativeDynamics`]).
+    #[inline(always)]
+    pub fn step_relative(&self, t: F64x4, r: &mut [F64x4; RELATIVE_STATES], h: F64x4) {
+        let e = self.nodes(t, h);
+        rk4_lanes(r, h, |n, y, k| {
+            self.eval_relative(&e[node(n)], y, k);
+        });
+    }
+
+    /// One RK4 step of the reduced model with its tangent vector: the step
+    /// of [`crate::ode::Rk4::step`] on the variational system the tangent
+    /// Lyapunov exponent integrates (`analysis::propagate::Variational` over
+    /// [`super::RelativeDynamics`]), per lane.
+    #[inline(always)]
+    pub fn step_tangent(&self, t: F64x4, z: &mut [F64x4; TANGENT_STATES], h: F64x4) {
+        let e = self.nodes(t, h);
+        rk4_lanes(z, h, |n, y, k| self.eval_tangent(&e[node(n)], y, k));
+    }
+}
+
+/// Index of a node's excitation in `[start, middle, end]`.
+#[inline(always)]
+fn node(n: LaneNode) -> usize {
+    match n {
+        LaneNode::Start => 0,
+        LaneNode::Middle => 1,
+        LaneNode::End => 2,
+    }
+}
+
+/// `(sin x, cos x)` per lane: the reduction and polynomials of the scalar
+/// `sin_cos` of [`GearDynamics`] (Cody-Waite with fdlibm's split of pi/2,
+/// fdlibm's `__kernel_sin`/`__kernel_cos`), the quadrant applied by selects.
+#[inline(always)]
+fn sin_cos(x: F64x4) -> (F64x4, F64x4) {
+    let round = F64x4::splat(ROUND);
+    let shifted = x * F64x4::splat(std::f64::consts::FRAC_2_PI) + round;
+    let kf = shifted - round;
+    let q = shifted.to_bits();
+    let r = (x - kf * F64x4::splat(PIO2_HI)) - kf * F64x4::splat(PIO2_LO);
+    let z = r * r;
+    let c = |v: f64| F64x4::splat(v);
+    let s = r + r * z * (c(S1) + z * (c(S2) + z * (c(S3) + z * (c(S4) + z * (c(S5) + z * c(S6))))));
+    let co = c(1.0) - c(0.5) * z
+        + z * z * (c(C1) + z * (c(C2) + z * (c(C3) + z * (c(C4) + z * (c(C5) + z * c(C6))))));
+    // Quadrant q: (s, c), (c, -s), (-s, -c), (-c, s): swap on bit 0, the
+    // sine negated on bit 1, the cosine on bit 1 of q + 1.
+    let (mut so, mut cout) = ([0.0; LANES], [0.0; LANES]);
+    for l in 0..LANES {
+        let (a, b) = if q[l] & 1 == 0 {
+            (s.0[l], co.0[l])
+        } else {
+            (co.0[l], s.0[l])
+        };
+        so[l] = if q[l] & 2 == 0 { a } else { -a };
+        cout[l] = if (q[l] + 1) & 2 == 0 { b } else { -b };
+    }
+    (F64x4(so), F64x4(cout))
+}
