@@ -1,10 +1,12 @@
 //! The fixed case of the RK4 step benchmark (issue 5, "Benchmark").
 
+use super::lanes::{GearLanes, LaneExcitation};
 use super::model::{GearDynamics, MeshExcitation, STATES};
 use super::params::DynamicsParams;
 use super::simulate::{rpm_to_rad_s, DEFAULT_POINTS_PER_MESH_PERIOD};
 use crate::error::Result;
 use crate::geometry::GearPair;
+use crate::ode::lanes::{lane, set_lane, F64x4, LaneIsa, LANES};
 use crate::ode::{rk4_step_forced, ForcedSystem};
 use crate::stiffness::{MeshStiffness, StiffnessFitKind};
 
@@ -123,5 +125,88 @@ impl Rk4Benchmark {
     /// compared with the Python baseline.
     pub fn delta_um(&self) -> f64 {
         self.model.delta(self.tau, &self.state) * 1e6
+    }
+}
+
+/// Pinion speeds of the four lanes of [`Rk4LaneBenchmark`] \[rpm\]: the
+/// benchmark speed and three more (a speed sweep's neighbours).
+pub const LANE_BENCHMARK_RPM: [f64; LANES] = [BENCHMARK_RPM, 5500.0, 6000.0, 6500.0];
+
+/// The RK4 benchmark case of [`Rk4Benchmark`] at the four speeds of
+/// [`LANE_BENCHMARK_RPM`], advanced together by the lane step
+/// ([`GearLanes::step_full_forced`], the lane form of [`rk4_step_forced`]):
+/// lane 0 is [`Rk4Benchmark`] itself, to the bit, so the time of one lane
+/// step over four is the time per trajectory to set beside
+/// [`Rk4Benchmark::advance`].
+#[derive(Debug, Clone)]
+pub struct Rk4LaneBenchmark {
+    models: Vec<GearDynamics>,
+    isa: LaneIsa,
+    step: F64x4,
+    tau: F64x4,
+    state: [F64x4; STATES],
+    excitation: LaneExcitation,
+}
+
+impl Rk4LaneBenchmark {
+    /// The four lanes at their start (static equilibria, `tau = 0`), on the
+    /// instruction set `isa` ([`crate::ode::lanes::lane_isa`] for the best
+    /// this CPU has).
+    ///
+    /// # Errors
+    /// None in practice; errors of [`GearDynamics::new`] are passed on.
+    pub fn new(isa: LaneIsa) -> Result<Self> {
+        let params = DynamicsParams::seed_paper(&GearPair::seed_paper());
+        let k = Rk4Benchmark::stiffness()?;
+        let models = LANE_BENCHMARK_RPM
+            .iter()
+            .map(|&rpm| GearDynamics::new(params, &k, StiffnessFitKind::Linear, rpm_to_rad_s(rpm)))
+            .collect::<Result<Vec<_>>>()?;
+        let step =
+            F64x4::from_fn(|l| models[l].mesh_period_tau() / DEFAULT_POINTS_PER_MESH_PERIOD as f64);
+        let mut state = [F64x4::default(); STATES];
+        for (l, m) in models.iter().enumerate() {
+            set_lane(&mut state, l, &m.static_state());
+        }
+        let tau = F64x4::splat(0.0);
+        let excitation = {
+            let refs: Vec<&GearDynamics> = models.iter().collect();
+            GearLanes::new(&refs)
+                .expect("a linear table: covered by the lanes")
+                .excitation(tau)
+        };
+        Ok(Rk4LaneBenchmark {
+            models,
+            isa,
+            step,
+            tau,
+            state,
+            excitation,
+        })
+    }
+
+    /// `steps` lane steps (each advances all four trajectories by one RK4
+    /// step), in one run on the chosen instruction set.
+    pub fn run(&mut self, steps: usize) {
+        let refs: Vec<&GearDynamics> = self.models.iter().collect();
+        let lanes = GearLanes::new(&refs).expect("a linear table: covered by the lanes");
+        lanes.advance_full_forced(
+            self.isa,
+            &mut self.tau,
+            &mut self.state,
+            self.step,
+            &mut self.excitation,
+            steps as u64,
+        );
+    }
+
+    /// The state of lane `l`.
+    pub fn state(&self, l: usize) -> [f64; STATES] {
+        lane(&self.state, l)
+    }
+
+    /// Dynamic transmission error of lane `l` \[um\].
+    pub fn delta_um(&self, l: usize) -> f64 {
+        self.models[l].delta(self.tau.0[l], &self.state(l)) * 1e6
     }
 }

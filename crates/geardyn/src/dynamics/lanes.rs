@@ -42,7 +42,9 @@ use super::model::{
     STATES,
 };
 use super::relative::{reduced_coefficients, RELATIVE_STATES};
-use crate::ode::lanes::{rk4_lanes, F64x4, LaneNode, LANES};
+use crate::ode::lanes::{
+    dispatch, rk4_lanes, F64x4, LaneIsa, LaneKernel, LaneNode, LaneRhs, LANES,
+};
 
 /// States of the reduced model with its tangent vector, `z = (r, v)`.
 pub const TANGENT_STATES: usize = 2 * RELATIVE_STATES;
@@ -106,9 +108,8 @@ impl<'a> GearLanes<'a> {
         let arr6 = |f: &dyn Fn(usize, usize) -> f64| -> [F64x4; DOF] {
             std::array::from_fn(|j| F64x4::from_fn(|l| f(l, j)))
         };
-        let arr5 = |k: usize| -> [F64x4; 5] {
-            std::array::from_fn(|j| F64x4::from_fn(|l| red[l][k][j]))
-        };
+        let arr5 =
+            |k: usize| -> [F64x4; 5] { std::array::from_fn(|j| F64x4::from_fn(|l| red[l][k][j])) };
         Some(GearLanes {
             lanes: models.len(),
             tables: std::array::from_fn(|l| c[l].table),
@@ -255,11 +256,13 @@ impl<'a> GearLanes<'a> {
 
     /// One RK4 step of the full model from the times `t` with steps `h`
     /// (per lane): the step of [`crate::ode::rk4_step`] (and of
-    /// [`crate::ode::Rk4::step`]) on [`GearDynamics`], per lane.
+    /// [`crate::ode::Rk4::step`]) on [`GearDynamics`], per lane. Inline it
+    /// into a [`LaneKernel`] (or use [`GearLanes::advance_full`]) for the
+    /// vector instruction set.
     #[inline(always)]
     pub fn step_full(&self, t: F64x4, x: &mut [F64x4; STATES], h: F64x4) {
         let e = self.nodes(t, h);
-        rk4_lanes(x, h, |n, y, k| self.eval_full(&e[node(n)], y, k));
+        rk4_lanes(x, h, &Full(self, &e));
     }
 
     /// [`GearLanes::step_full`] carrying the excitation at the end of the
@@ -276,7 +279,7 @@ impl<'a> GearLanes<'a> {
     ) {
         let half = F64x4::splat(0.5) * h;
         let e = [*exc, self.excitation(*t + half), self.excitation(*t + h)];
-        rk4_lanes(x, h, |n, y, k| self.eval_full(&e[node(n)], y, k));
+        rk4_lanes(x, h, &Full(self, &e));
         *exc = e[2];
         *t = *t + h;
     }
@@ -285,9 +288,7 @@ impl<'a> GearLanes<'a> {
     #[inline(always)]
     pub fn step_relative(&self, t: F64x4, r: &mut [F64x4; RELATIVE_STATES], h: F64x4) {
         let e = self.nodes(t, h);
-        rk4_lanes(r, h, |n, y, k| {
-            self.eval_relative(&e[node(n)], y, k);
-        });
+        rk4_lanes(r, h, &Relative(self, &e));
     }
 
     /// One RK4 step of the reduced model with its tangent vector: the step
@@ -297,7 +298,151 @@ impl<'a> GearLanes<'a> {
     #[inline(always)]
     pub fn step_tangent(&self, t: F64x4, z: &mut [F64x4; TANGENT_STATES], h: F64x4) {
         let e = self.nodes(t, h);
-        rk4_lanes(z, h, |n, y, k| self.eval_tangent(&e[node(n)], y, k));
+        rk4_lanes(z, h, &Tangent(self, &e));
+    }
+
+    /// `steps` RK4 steps of the full model on the instruction set `isa`,
+    /// step `k` (counted from `k0`) from the times `t0 + k h` per lane
+    /// (the drift-free clock of the section and Lyapunov drivers).
+    pub fn advance_full(
+        &self,
+        isa: LaneIsa,
+        clock: LaneClock,
+        x: &mut [F64x4; STATES],
+        steps: u64,
+    ) {
+        dispatch(isa, AdvanceFull(self, clock, x, steps));
+    }
+
+    /// `steps` forced RK4 steps of the full model ([`GearLanes::step_full_forced`],
+    /// `t += h`) on the instruction set `isa`.
+    pub fn advance_full_forced(
+        &self,
+        isa: LaneIsa,
+        t: &mut F64x4,
+        x: &mut [F64x4; STATES],
+        h: F64x4,
+        exc: &mut LaneExcitation,
+        steps: u64,
+    ) {
+        dispatch(isa, Forced(self, t, x, h, exc, steps));
+    }
+
+    /// `steps` RK4 steps of the reduced model on `isa` (clock as
+    /// [`GearLanes::advance_full`]).
+    pub fn advance_relative(
+        &self,
+        isa: LaneIsa,
+        clock: LaneClock,
+        r: &mut [F64x4; RELATIVE_STATES],
+        steps: u64,
+    ) {
+        dispatch(isa, AdvanceRelative(self, clock, r, steps));
+    }
+
+    /// `steps` RK4 steps of the reduced model with its tangent vector on
+    /// `isa` (clock as [`GearLanes::advance_full`]).
+    pub fn advance_tangent(
+        &self,
+        isa: LaneIsa,
+        clock: LaneClock,
+        z: &mut [F64x4; TANGENT_STATES],
+        steps: u64,
+    ) {
+        dispatch(isa, AdvanceTangent(self, clock, z, steps));
+    }
+}
+
+/// The clock of a run of lane steps: step `k` starts at `t0 + k h` per lane
+/// (as `t0 + k as f64 * h` in the scalar drivers), from `k = k0`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LaneClock {
+    /// Start time of each lane.
+    pub t0: F64x4,
+    /// Step of each lane.
+    pub h: F64x4,
+    /// Index of the first step.
+    pub k0: u64,
+}
+
+impl LaneClock {
+    /// Time of step `k`.
+    #[inline(always)]
+    pub fn at(&self, k: u64) -> F64x4 {
+        self.t0 + F64x4::splat(k as f64) * self.h
+    }
+}
+
+/// The right-hand sides at the three nodes of one step.
+struct Full<'l, 'a>(&'l GearLanes<'a>, &'l [LaneExcitation; 3]);
+struct Relative<'l, 'a>(&'l GearLanes<'a>, &'l [LaneExcitation; 3]);
+struct Tangent<'l, 'a>(&'l GearLanes<'a>, &'l [LaneExcitation; 3]);
+
+impl LaneRhs<STATES> for Full<'_, '_> {
+    #[inline(always)]
+    fn eval(&self, n: LaneNode, y: &[F64x4; STATES], k: &mut [F64x4; STATES]) {
+        self.0.eval_full(&self.1[node(n)], y, k);
+    }
+}
+
+impl LaneRhs<RELATIVE_STATES> for Relative<'_, '_> {
+    #[inline(always)]
+    fn eval(&self, n: LaneNode, y: &[F64x4; RELATIVE_STATES], k: &mut [F64x4; RELATIVE_STATES]) {
+        self.0.eval_relative(&self.1[node(n)], y, k);
+    }
+}
+
+impl LaneRhs<TANGENT_STATES> for Tangent<'_, '_> {
+    #[inline(always)]
+    fn eval(&self, n: LaneNode, y: &[F64x4; TANGENT_STATES], k: &mut [F64x4; TANGENT_STATES]) {
+        self.0.eval_tangent(&self.1[node(n)], y, k);
+    }
+}
+
+/// Kernels of the `advance_*` methods: a run of clocked steps of one system.
+macro_rules! advance_kernel {
+    ($name:ident, $n:expr, $step:ident) => {
+        struct $name<'l, 'a>(&'l GearLanes<'a>, LaneClock, &'l mut [F64x4; $n], u64);
+
+        impl LaneKernel for $name<'_, '_> {
+            type Output = ();
+            #[inline(always)]
+            fn run(self) {
+                let $name(lanes, clock, x, steps) = self;
+                // A local copy of the state, which can live in registers.
+                let mut y = *x;
+                for k in clock.k0..clock.k0 + steps {
+                    lanes.$step(clock.at(k), &mut y, clock.h);
+                }
+                *x = y;
+            }
+        }
+    };
+}
+advance_kernel!(AdvanceFull, STATES, step_full);
+advance_kernel!(AdvanceRelative, RELATIVE_STATES, step_relative);
+advance_kernel!(AdvanceTangent, TANGENT_STATES, step_tangent);
+
+/// A run of forced steps (`t += h`).
+struct Forced<'l, 'a>(
+    &'l GearLanes<'a>,
+    &'l mut F64x4,
+    &'l mut [F64x4; STATES],
+    F64x4,
+    &'l mut LaneExcitation,
+    u64,
+);
+
+impl LaneKernel for Forced<'_, '_> {
+    type Output = ();
+    #[inline(always)]
+    fn run(self) {
+        let Forced(lanes, t, x, h, exc, steps) = self;
+        let (mut tt, mut y, mut e) = (*t, *x, *exc);
+        for _ in 0..steps {
+            lanes.step_full_forced(&mut tt, &mut y, h, &mut e);
+        }
+        (*t, *x, *exc) = (tt, y, e);
     }
 }
 

@@ -92,8 +92,8 @@ mod params;
 mod relative;
 mod simulate;
 
-pub use self::benchmark::{Rk4Benchmark, BENCHMARK_RPM};
-pub use self::lanes::{GearLanes, LaneExcitation, TANGENT_STATES};
+pub use self::benchmark::{Rk4Benchmark, Rk4LaneBenchmark, BENCHMARK_RPM, LANE_BENCHMARK_RPM};
+pub use self::lanes::{GearLanes, LaneClock, LaneExcitation, TANGENT_STATES};
 pub use self::model::{
     Energy, GearDynamics, LinearMatrices, MeshExcitation, DOF, FALLBACK_LENGTH_SCALE, STATES,
 };

@@ -14,11 +14,11 @@
 //! operations are written in the same order.
 //!
 //! # Run-time choice
-//! [`dispatch`] runs a closure with the AVX2/FMA instruction set enabled
-//! (x86-64-v3, through [`pulp`]'s `V3::vectorize`, after checking the CPU
-//! once) or, on a CPU without it or another architecture, as compiled for
-//! the baseline. The closure must be inlined (`#[inline(always)]` on what it
-//! calls) for the vector width to reach its loops. Enabling FMA does not
+//! [`dispatch`] runs a loop ([`LaneKernel`]) with the AVX2/FMA instruction
+//! set enabled (x86-64-v3, through [`pulp`]'s `V3::vectorize`, after
+//! checking the CPU once) or, on a CPU without it or another architecture,
+//! as compiled for the baseline. The loop must be inlined
+//! (`#[inline(always)]` on what it calls) for the vector width to reach it. Enabling FMA does not
 //! change any result: the code has no `mul_add`, and the compiler may not
 //! fuse a separate multiply and add.
 //!
@@ -85,21 +85,30 @@ impl F64x4 {
     #[inline(always)]
     pub fn gt_select(self, o: Self, yes: Self, no: Self) -> Self {
         let (a, b, y, n) = (self.0, o.0, yes.0, no.0);
-        F64x4(std::array::from_fn(|i| if a[i] > b[i] { y[i] } else { n[i] }))
+        F64x4(std::array::from_fn(
+            |i| if a[i] > b[i] { y[i] } else { n[i] },
+        ))
     }
 
     /// Per lane: `if self >= o { yes } else { no }`.
     #[inline(always)]
     pub fn ge_select(self, o: Self, yes: Self, no: Self) -> Self {
         let (a, b, y, n) = (self.0, o.0, yes.0, no.0);
-        F64x4(std::array::from_fn(|i| if a[i] >= b[i] { y[i] } else { n[i] }))
+        F64x4(std::array::from_fn(
+            |i| if a[i] >= b[i] { y[i] } else { n[i] },
+        ))
     }
 
     /// The bit patterns of the lanes.
     #[inline(always)]
     pub fn to_bits(self) -> [u64; LANES] {
         let a = self.0;
-        [a[0].to_bits(), a[1].to_bits(), a[2].to_bits(), a[3].to_bits()]
+        [
+            a[0].to_bits(),
+            a[1].to_bits(),
+            a[2].to_bits(),
+            a[3].to_bits(),
+        ]
     }
 
     /// True when every lane is finite.
@@ -162,19 +171,51 @@ pub fn lane_isa() -> LaneIsa {
     LaneIsa::Baseline
 }
 
-/// Runs `f` with the AVX2 instruction set enabled where the CPU has it
-/// (checked once per process by `pulp`), else as compiled; `isa` forces
-/// the baseline when it is [`LaneIsa::Baseline`] (for comparisons).
+/// A loop to run on the lanes' instruction set: [`dispatch`] runs
+/// [`LaneKernel::run`] with AVX2 enabled where the CPU has it. Implement
+/// `run` (and everything it calls that does the work) `#[inline(always)]`:
+/// only code inlined into the dispatched function is compiled for AVX2 (a
+/// closure would be compiled once, for the baseline, and called).
+pub trait LaneKernel {
+    /// What the loop returns.
+    type Output;
+    /// The loop.
+    fn run(self) -> Self::Output;
+}
+
+/// Adapter of a kernel to `pulp`'s vectorized call.
+#[cfg(target_arch = "x86_64")]
+struct Call<K>(K);
+
+#[cfg(target_arch = "x86_64")]
+impl<K: LaneKernel> pulp::NullaryFnOnce for Call<K> {
+    type Output = K::Output;
+    #[inline(always)]
+    fn call(self) -> K::Output {
+        self.0.run()
+    }
+}
+
+/// Runs the kernel `k` with the AVX2 instruction set enabled where the CPU
+/// has it (checked once per process by `pulp`), else as compiled; `isa`
+/// forces the baseline when it is [`LaneIsa::Baseline`] (for comparisons).
 #[inline(always)]
-pub fn dispatch<R>(isa: LaneIsa, f: impl FnOnce() -> R) -> R {
+pub fn dispatch<K: LaneKernel>(isa: LaneIsa, k: K) -> K::Output {
     #[cfg(target_arch = "x86_64")]
     if isa == LaneIsa::Avx2 {
         if let Some(simd) = pulp::x86::V3::try_new() {
-            return simd.vectorize(f);
+            return simd.vectorize(Call(k));
         }
     }
     let _ = isa;
-    f()
+    k.run()
+}
+
+/// The right-hand side of an `N`-state system in lanes, as [`rk4_lanes`]
+/// calls it; implement `eval` `#[inline(always)]` (see [`LaneKernel`]).
+pub trait LaneRhs<const N: usize> {
+    /// Writes the right-hand side at `node` of the step for the states `y`.
+    fn eval(&self, node: LaneNode, y: &[F64x4; N], k: &mut [F64x4; N]);
 }
 
 /// Where in the step a stage evaluates the right-hand side (the time is
@@ -196,24 +237,20 @@ pub enum LaneNode {
 /// the nodes are `t`, `t + h/2` and `t + h` per lane, computed by the
 /// caller as the scalar step computes them.
 #[inline(always)]
-pub fn rk4_lanes<const N: usize>(
-    y: &mut [F64x4; N],
-    h: F64x4,
-    mut f: impl FnMut(LaneNode, &[F64x4; N], &mut [F64x4; N]),
-) {
+pub fn rk4_lanes<const N: usize, F: LaneRhs<N>>(y: &mut [F64x4; N], h: F64x4, f: &F) {
     let half = F64x4::splat(0.5) * h;
     let mut k1 = [F64x4::default(); N];
     let mut k2 = [F64x4::default(); N];
     let mut k3 = [F64x4::default(); N];
     let mut k4 = [F64x4::default(); N];
     let mut tmp = [F64x4::default(); N];
-    f(LaneNode::Start, y, &mut k1);
+    f.eval(LaneNode::Start, y, &mut k1);
     axpy(&mut tmp, y, half, &k1);
-    f(LaneNode::Middle, &tmp, &mut k2);
+    f.eval(LaneNode::Middle, &tmp, &mut k2);
     axpy(&mut tmp, y, half, &k2);
-    f(LaneNode::Middle, &tmp, &mut k3);
+    f.eval(LaneNode::Middle, &tmp, &mut k3);
     axpy(&mut tmp, y, h, &k3);
-    f(LaneNode::End, &tmp, &mut k4);
+    f.eval(LaneNode::End, &tmp, &mut k4);
     let h6 = h / F64x4::splat(6.0);
     let two = F64x4::splat(2.0);
     for i in 0..N {
@@ -258,21 +295,34 @@ mod tests {
         }
     }
 
+    struct OscLanes([f64; LANES]);
+    impl LaneRhs<2> for OscLanes {
+        #[inline(always)]
+        fn eval(&self, _: LaneNode, x: &[F64x4; 2], k: &mut [F64x4; 2]) {
+            k[0] = x[1];
+            let w2 = F64x4(self.0.map(|w| -(w * w)));
+            k[1] = w2 * x[0] - F64x4::splat(0.1) * x[1];
+        }
+    }
+    struct Run<'a>(&'a mut [F64x4; 2], F64x4, [f64; LANES]);
+    impl LaneKernel for Run<'_> {
+        type Output = ();
+        #[inline(always)]
+        fn run(self) {
+            let f = OscLanes(self.2);
+            for _ in 0..1000 {
+                rk4_lanes(self.0, self.1, &f);
+            }
+        }
+    }
+
     #[test]
     fn lanes_step_as_the_scalar_step_to_the_bit_on_both_instruction_sets() {
         let w = [0.5, 1.0, 1.7, 3.1];
         let h = F64x4([0.01, 0.013, 0.007, 0.02]);
         for isa in [lane_isa(), LaneIsa::Baseline] {
             let mut y = [F64x4::splat(1.0), F64x4::splat(0.0)];
-            dispatch(isa, || {
-                for _ in 0..1000 {
-                    rk4_lanes(&mut y, h, |_, x, k| {
-                        k[0] = x[1];
-                        let w2 = F64x4(w.map(|w| -(w * w)));
-                        k[1] = w2 * x[0] - F64x4::splat(0.1) * x[1];
-                    });
-                }
-            });
+            dispatch(isa, Run(&mut y, h, w));
             for l in 0..LANES {
                 let (mut t, mut ys) = (0.0, [1.0, 0.0]);
                 for _ in 0..1000 {

@@ -6,10 +6,10 @@
 //! loss of contact and (at a large transmission error) back-side impacts.
 
 use geardyn::dynamics::{
-    DampingGap, DampingStiffness, DynamicsParams, GearDynamics, GearLanes, RelativeDynamics,
-    TeProjection, RELATIVE_STATES, STATES, TANGENT_STATES,
+    DampingGap, DampingStiffness, DynamicsParams, GearDynamics, GearLanes, LaneClock,
+    RelativeDynamics, TeProjection, RELATIVE_STATES, STATES, TANGENT_STATES,
 };
-use geardyn::ode::lanes::{dispatch, lane, lane_isa, set_lane, F64x4, LaneIsa, LANES};
+use geardyn::ode::lanes::{lane, lane_isa, set_lane, F64x4, LaneIsa, LANES};
 use geardyn::ode::{rk4_step, rk4_step_forced, ForcedSystem, OdeSystem, Rk4};
 use geardyn::stiffness::StiffnessFitKind;
 
@@ -77,19 +77,29 @@ fn full_model_lanes_equal_the_scalar_step_to_the_bit() {
     }
     // Every regime is visited by some lane.
     for r in 0..3 {
-        assert!(counts.iter().any(|c| c[r] > 100), "regime {r} not visited: {counts:?}");
+        assert!(
+            counts.iter().any(|c| c[r] > 100),
+            "regime {r} not visited: {counts:?}"
+        );
     }
     for isa in [lane_isa(), LaneIsa::Baseline] {
         let mut x = [F64x4::default(); STATES];
         for (l, ml) in m.iter().enumerate() {
             set_lane(&mut x, l, &ml.static_state());
         }
-        dispatch(isa, || {
-            for k in 0..n {
-                let t = F64x4::from_fn(|l| k as f64 * h.0[l]);
-                lanes.step_full(t, &mut x, h);
-            }
-        });
+        let clock = LaneClock {
+            t0: F64x4::splat(0.0),
+            h,
+            k0: 0,
+        };
+        // In two runs, as a caller with a record would do.
+        lanes.advance_full(isa, clock, &mut x, 1000);
+        lanes.advance_full(
+            isa,
+            LaneClock { k0: 1000, ..clock },
+            &mut x,
+            n as u64 - 1000,
+        );
         for (l, w) in want.iter().enumerate() {
             assert_eq!(&lane(&x, l), w, "lane {l} on {isa}");
         }
@@ -109,11 +119,7 @@ fn forced_lane_step_equals_rk4_step_forced() {
         set_lane(&mut x, l, &ml.static_state());
     }
     let mut exc = lanes.excitation(t);
-    dispatch(lane_isa(), || {
-        for _ in 0..n {
-            lanes.step_full_forced(&mut t, &mut x, h, &mut exc);
-        }
-    });
+    lanes.advance_full_forced(lane_isa(), &mut t, &mut x, h, &mut exc, n as u64);
     for (l, ml) in m.iter().enumerate() {
         let (mut tau, mut y) = (0.0, ml.static_state());
         let mut e = ml.forcing(0.0);
@@ -161,13 +167,21 @@ fn reduced_and_tangent_lanes_equal_the_scalar_step_to_the_bit() {
             let zl: Vec<f64> = s.iter().chain(&dir).copied().collect();
             set_lane(&mut z, l, &zl);
         }
-        dispatch(isa, || {
-            for k in 0..n {
-                let t = F64x4::from_fn(|l| k as f64 * h.0[l]);
-                lanes.step_relative(t, &mut r, h);
-                lanes.step_tangent(t, &mut z, h);
-                // Renormalise the tangent now and then, as Benettin's method does.
-                if k % 64 == 63 {
+        let clock = LaneClock {
+            t0: F64x4::splat(0.0),
+            h,
+            k0: 0,
+        };
+        for period in 0..n / 64 {
+            let c = LaneClock {
+                k0: 64 * period as u64,
+                ..clock
+            };
+            lanes.advance_relative(isa, c, &mut r, 64);
+            lanes.advance_tangent(isa, c, &mut z, 64);
+            // Renormalise the tangent once per 64 steps, as Benettin's method does.
+            {
+                {
                     for l in 0..LANES {
                         let norm = (RELATIVE_STATES..TANGENT_STATES)
                             .map(|j| z[j].0[l] * z[j].0[l])
@@ -179,7 +193,8 @@ fn reduced_and_tangent_lanes_equal_the_scalar_step_to_the_bit() {
                     }
                 }
             }
-        });
+        }
+        let n = 64 * (n / 64);
         for (l, ml) in m.iter().enumerate() {
             let sys = RelativeDynamics::new(ml.clone());
             let mut rs = sys.static_state().to_vec();
@@ -225,8 +240,11 @@ fn fewer_models_pad_the_lanes_and_a_fourier_fit_is_refused() {
     for l in 0..LANES {
         set_lane(&mut x, l, &m[l.min(2)].static_state());
     }
-    for k in 0..5000 {
-        lanes.step_full(F64x4::from_fn(|l| k as f64 * h.0[l]), &mut x, h);
-    }
+    let clock = LaneClock {
+        t0: F64x4::splat(0.0),
+        h,
+        k0: 0,
+    };
+    lanes.advance_full(lane_isa(), clock, &mut x, 5000);
     assert_eq!(lane(&x, 3), lane(&x, 2));
 }
