@@ -65,6 +65,8 @@ pub use self::lyapunov::{
     largest_lyapunov, lyapunov_tangent, lyapunov_two_trajectory, ExponentOptions, LyapunovEstimate,
     LyapunovMethod, LyapunovParams,
 };
+pub(crate) use self::lyapunov::{non_finite, GrowthAccumulator};
+pub(crate) use self::propagate::{initial_direction, weighted_norm};
 pub use self::section::{
     stroboscopic_section, Components, Observable, ObserveFn, Section, SectionParams, SectionRun,
     Trajectory,
@@ -72,6 +74,7 @@ pub use self::section::{
 pub use self::spectrum::{
     amplitude_spectrum, Peak, PeakParams, Sidebands, SpectralLine, Spectrum, Window,
 };
+pub(crate) use self::sweep::point_of_run;
 pub use self::sweep::{
     sweep, sweep_up_down, Extremes, Sweep, SweepCase, SweepMode, SweepParams, SweepPoint, UpDown,
 };

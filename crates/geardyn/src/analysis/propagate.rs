@@ -107,7 +107,7 @@ pub(crate) enum Propagator<'a, S: ?Sized> {
 
 /// Checks the options against the dimension `n` and returns the unit initial
 /// direction in the weighted norm.
-fn initial_direction(n: usize, opts: &ExponentOptions) -> Result<Vec<f64>> {
+pub(crate) fn initial_direction(n: usize, opts: &ExponentOptions) -> Result<Vec<f64>> {
     if let Some(w) = &opts.weights {
         if w.len() != n {
             return Err(Error::invalid(

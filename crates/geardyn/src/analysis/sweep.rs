@@ -186,7 +186,31 @@ where
         ..params.section.clone()
     };
     sp.validate()?;
-    match stroboscopic_section(&case.system, y0, &sp, observable) {
+    let run = stroboscopic_section(&case.system, y0, &sp, observable);
+    point_of_run(p, &case, y0, &sp, observable.dim(), run, params, summary)
+}
+
+/// The point of one run's result `run` (of `case` from `y0` with the section
+/// settings `sp`, an observable of `observable_dim` values): the label and
+/// summary of a finished run, or a failed point for a numerical failure;
+/// other errors are returned. Shared by [`sweep`] and the lane runs of the
+/// studies, so that both make the same point of the same run.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn point_of_run<P, S, X, E>(
+    p: &P,
+    case: &SweepCase<S>,
+    y0: &[f64],
+    sp: &SectionParams,
+    observable_dim: usize,
+    run: Result<SectionRun>,
+    params: &SweepParams,
+    summary: &X,
+) -> Result<SweepPoint<P, E>>
+where
+    P: Clone,
+    X: Fn(&P, &S, &SectionRun) -> E,
+{
+    match run {
         Ok(run) => {
             let ev = run
                 .exponent
@@ -208,7 +232,7 @@ where
         }
         Err(e @ crate::Error::Numerical(_)) => {
             let section = Section {
-                dim: observable.dim().max(1),
+                dim: observable_dim.max(1),
                 period: case.period,
                 t_first: sp.t0,
                 values: Vec::new(),

@@ -272,7 +272,7 @@ pub fn lane<const N: usize>(y: &[F64x4; N], l: usize) -> [f64; N] {
 }
 
 /// Writes the state `x` into lane `l` of a batch.
-pub fn set_lane<const N: usize>(y: &mut [F64x4; N], l: usize, x: &[f64]) {
+pub fn set_lane(y: &mut [F64x4], l: usize, x: &[f64]) {
     for (j, v) in y.iter_mut().enumerate() {
         v.0[l] = x[j];
     }

@@ -5,7 +5,7 @@ use crate::dynamics::{rpm_to_rad_s, GearDynamics};
 use crate::error::{Error, Result};
 
 use super::params::StudyParams;
-use super::run::{run_cases, Hooks, Study, UpDownStudy};
+use super::run::{run_cases, run_cases_on, Hooks, Study, StudyEngine, UpDownStudy};
 
 /// Checks a speed list [rpm]: non-empty, every speed finite and positive.
 fn check_speeds(speeds_rpm: &[f64]) -> Result<()> {
@@ -44,14 +44,31 @@ pub fn speed_bifurcation(
     params: &StudyParams,
     hooks: Hooks<'_>,
 ) -> Result<Study> {
+    speed_bifurcation_on(model, speeds_rpm, params, hooks, StudyEngine::Lanes)
+}
+
+/// [`speed_bifurcation`] with the engine `engine` for the independent runs
+/// ([`StudyEngine::Lanes`], the default, or the scalar reference, for
+/// comparisons: both give the same study).
+///
+/// # Errors
+/// As [`speed_bifurcation`].
+pub fn speed_bifurcation_on(
+    model: &GearDynamics,
+    speeds_rpm: &[f64],
+    params: &StudyParams,
+    hooks: Hooks<'_>,
+    engine: StudyEngine,
+) -> Result<Study> {
     check_speeds(speeds_rpm)?;
-    run_cases(
+    run_cases_on(
         speeds_rpm,
         &|rpm| at_speed(model, rpm),
         None,
         params,
         hooks,
         false,
+        engine,
     )
 }
 

@@ -41,11 +41,14 @@
 mod bifurcation;
 mod detail;
 mod evolution;
+mod lanes;
 mod params;
 mod run;
 
-pub use self::bifurcation::{speed_bifurcation, speed_bifurcation_up_down, speed_grid};
+pub use self::bifurcation::{
+    speed_bifurcation, speed_bifurcation_on, speed_bifurcation_up_down, speed_grid,
+};
 pub use self::detail::{detail_run, DetailRun};
 pub use self::evolution::{fault_evolution, parameter_evolution};
 pub use self::params::{SectionClock, StudyParams};
-pub use self::run::{run_case, CaseExponent, CaseResult, Hooks, Study, UpDownStudy};
+pub use self::run::{run_case, CaseExponent, CaseResult, Hooks, Study, StudyEngine, UpDownStudy};

@@ -8,12 +8,15 @@ use serde::{Deserialize, Serialize};
 
 use crate::analysis::{
     sweep, Classification, ClassifyParams, LyapunovMethod, MotionLabel, ObserveFn, SectionParams,
-    SectionRun, SweepCase, SweepMode, SweepParams, Trajectory,
+    SectionRun, SweepCase, SweepMode, SweepParams, SweepPoint, Trajectory,
 };
-use crate::dynamics::{summarize, GearDynamics, ImpactState, RelativeDynamics, RELATIVE_STATES};
+use crate::dynamics::{
+    summarize, GearDynamics, ImpactState, RelativeDynamics, Summary, RELATIVE_STATES,
+};
 use crate::error::Result;
 
 use super::params::StudyParams;
+use crate::ode::lanes::{lane_isa, LANES};
 
 /// The largest Lyapunov exponent of a case, in SI and per section period.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -160,115 +163,172 @@ pub(crate) fn run_case_with(
     params: &StudyParams,
     keep: bool,
 ) -> Result<(CaseResult, Option<Trajectory>)> {
-    params.validate()?;
-    let z1 = model.params().pinion_teeth as usize;
-    let per = params.mesh_periods_per_point(z1);
-    params.check_case(model)?;
-    let m = params.steps_for(model);
-    let sys = RelativeDynamics::new(model.clone());
-    let period_tau = model.mesh_period_tau() * per as f64;
-    let y0 = match start {
-        Some(s) => s.to_vec(),
-        None => sys.static_state().to_vec(),
-    };
-    let sp = SweepParams {
-        section: SectionParams {
-            period: period_tau,
-            steps_per_period: m * per,
-            transient_periods: params.transient_periods(z1),
-            points: params.points,
-            t0: 0.0,
-            store_stride: params.sample_stride,
-            exponent: params.exponent.then_some(LyapunovMethod::Tangent),
-            exponent_options: params.exponent_options.clone(),
-        },
-        classify: classify_params(&params.classify, model),
-        mode: SweepMode::Independent,
-    };
-    let observe = ObserveFn::new(
-        2,
-        |s: &RelativeDynamics, t: f64, y: &[f64], out: &mut [f64]| {
-            out[0] = s.delta(t, y);
-            out[1] = s.delta_rate(t, y);
-        },
-    );
-    let summary = |_: &f64, s: &RelativeDynamics, run: &SectionRun| {
-        let (mut delta, mut force) = (Vec::new(), Vec::new());
-        if let Some(tr) = &run.trajectory {
-            delta.reserve(tr.len());
-            force.reserve(tr.len());
-            for (t, y) in tr.samples() {
-                delta.push(s.delta(t, y));
-                force.push(s.mesh_force(t, y));
-            }
-        }
-        let kept = if keep { run.trajectory.clone() } else { None };
-        (summarize(s.model(), &delta, &force), kept)
-    };
+    let plan = CasePlan::new(model, start, params)?;
     let build = |_: &f64| {
         Ok(SweepCase {
-            system: sys.clone(),
-            period: period_tau,
+            system: plan.sys.clone(),
+            period: plan.period_tau,
         })
     };
-    let swept = sweep(&[parameter], &y0, &sp, build, &observe, summary)?;
+    let summary = |_: &f64, s: &RelativeDynamics, run: &SectionRun| case_summary(s, run, keep);
+    let swept = sweep(
+        &[parameter],
+        &plan.y0,
+        &plan.sweep,
+        build,
+        &case_observable(),
+        summary,
+    )?;
     let Some(pt) = swept.points.into_iter().next() else {
         return Err(crate::Error::Numerical(
             "the sweep of one case returned no point".into(),
         ));
     };
-    let omega_n = model.natural_frequency();
-    let period_s = model.time_si(period_tau);
-    let exponent = pt.exponent.as_ref().map(|e| CaseExponent {
-        per_second: e.exponent * omega_n,
-        std_error_per_second: e.std_error * omega_n,
-        per_period: e.exponent * period_tau,
-    });
-    let (summary, trajectory) = match pt.summary {
-        Some((s, t)) => (Some(s), t),
-        None => (None, None),
-    };
-    let (fmin, fmax, dmin, dmax, impact) = match &summary {
-        Some(s) => (
-            s.mesh_force_min_n,
-            s.mesh_force_max_n,
-            s.dte_min_um * 1e-6,
-            s.dte_max_um * 1e-6,
-            Some(s.impact_state),
-        ),
-        None => (f64::NAN, f64::NAN, f64::NAN, f64::NAN, None),
-    };
-    // A record whose extremes overflowed is no result either: the case
-    // fails (NaN extremes, no impact state) rather than report infinities.
-    let mut failure = pt.failure;
-    let finite = [fmin, fmax, dmin, dmax].iter().all(|v| v.is_finite());
-    let (fmin, fmax, dmin, dmax, impact) = if failure.is_none() && !finite {
-        failure = Some(format!(
-            "the mesh force or DTE extremes of the record at {:.1} rpm overflowed (not finite)",
-            model.pinion_speed_rpm()
-        ));
-        (f64::NAN, f64::NAN, f64::NAN, f64::NAN, None)
-    } else {
-        (fmin, fmax, dmin, dmax, impact)
-    };
-    let case = CaseResult {
-        parameter,
-        speed_rpm: model.pinion_speed_rpm(),
-        period_s,
-        section: pt.section.points().map(|p| [p[0], p[1]]).collect(),
-        classification: pt.classification,
-        exponent,
-        mesh_force_min_n: fmin,
-        mesh_force_max_n: fmax,
-        delta_min_m: dmin,
-        delta_max_m: dmax,
-        impact_state: impact,
-        steps_per_mesh_period: m,
-        failure,
-        initial_state: pt.initial_state,
-        final_state: pt.final_state,
-    };
-    Ok((case, trajectory))
+    Ok(plan.finish(model, parameter, pt))
+}
+
+/// The section observable of a case: delta and its rate in SI.
+#[allow(clippy::type_complexity)]
+pub(crate) fn case_observable() -> ObserveFn<fn(&RelativeDynamics, f64, &[f64], &mut [f64])> {
+    fn observe(s: &RelativeDynamics, t: f64, y: &[f64], out: &mut [f64]) {
+        out[0] = s.delta(t, y);
+        out[1] = s.delta_rate(t, y);
+    }
+    ObserveFn::new(2, observe)
+}
+
+/// The summary of a case's run: the extremes and impact state of its
+/// stored samples, and the record itself with `keep`.
+pub(crate) fn case_summary(
+    s: &RelativeDynamics,
+    run: &SectionRun,
+    keep: bool,
+) -> (Summary, Option<Trajectory>) {
+    let (mut delta, mut force) = (Vec::new(), Vec::new());
+    if let Some(tr) = &run.trajectory {
+        delta.reserve(tr.len());
+        force.reserve(tr.len());
+        for (t, y) in tr.samples() {
+            delta.push(s.delta(t, y));
+            force.push(s.mesh_force(t, y));
+        }
+    }
+    let kept = if keep { run.trajectory.clone() } else { None };
+    (summarize(s.model(), &delta, &force), kept)
+}
+
+/// What one case integrates, checked: the reduced system, the steps per
+/// mesh period, the section period and settings, the start state.
+pub(crate) struct CasePlan {
+    pub(crate) sys: RelativeDynamics,
+    pub(crate) m: usize,
+    pub(crate) period_tau: f64,
+    pub(crate) y0: Vec<f64>,
+    pub(crate) sweep: SweepParams,
+}
+
+impl CasePlan {
+    /// The plan of `model` from `start` (the static state when `None`).
+    pub(crate) fn new(
+        model: &GearDynamics,
+        start: Option<&[f64]>,
+        params: &StudyParams,
+    ) -> Result<Self> {
+        params.validate()?;
+        let z1 = model.params().pinion_teeth as usize;
+        let per = params.mesh_periods_per_point(z1);
+        params.check_case(model)?;
+        let m = params.steps_for(model);
+        let sys = RelativeDynamics::new(model.clone());
+        let period_tau = model.mesh_period_tau() * per as f64;
+        let y0 = match start {
+            Some(s) => s.to_vec(),
+            None => sys.static_state().to_vec(),
+        };
+        let sweep = SweepParams {
+            section: SectionParams {
+                period: period_tau,
+                steps_per_period: m * per,
+                transient_periods: params.transient_periods(z1),
+                points: params.points,
+                t0: 0.0,
+                store_stride: params.sample_stride,
+                exponent: params.exponent.then_some(LyapunovMethod::Tangent),
+                exponent_options: params.exponent_options.clone(),
+            },
+            classify: classify_params(&params.classify, model),
+            mode: SweepMode::Independent,
+        };
+        Ok(CasePlan {
+            sys,
+            m,
+            period_tau,
+            y0,
+            sweep,
+        })
+    }
+
+    /// The case of the point `pt` of this plan's run.
+    pub(crate) fn finish(
+        &self,
+        model: &GearDynamics,
+        parameter: f64,
+        pt: SweepPoint<f64, (Summary, Option<Trajectory>)>,
+    ) -> (CaseResult, Option<Trajectory>) {
+        let (m, period_tau) = (self.m, self.period_tau);
+        let omega_n = model.natural_frequency();
+        let period_s = model.time_si(period_tau);
+        let exponent = pt.exponent.as_ref().map(|e| CaseExponent {
+            per_second: e.exponent * omega_n,
+            std_error_per_second: e.std_error * omega_n,
+            per_period: e.exponent * period_tau,
+        });
+        let (summary, trajectory) = match pt.summary {
+            Some((s, t)) => (Some(s), t),
+            None => (None, None),
+        };
+        let (fmin, fmax, dmin, dmax, impact) = match &summary {
+            Some(s) => (
+                s.mesh_force_min_n,
+                s.mesh_force_max_n,
+                s.dte_min_um * 1e-6,
+                s.dte_max_um * 1e-6,
+                Some(s.impact_state),
+            ),
+            None => (f64::NAN, f64::NAN, f64::NAN, f64::NAN, None),
+        };
+        // A record whose extremes overflowed is no result either: the case
+        // fails (NaN extremes, no impact state) rather than report infinities.
+        let mut failure = pt.failure;
+        let finite = [fmin, fmax, dmin, dmax].iter().all(|v| v.is_finite());
+        let (fmin, fmax, dmin, dmax, impact) = if failure.is_none() && !finite {
+            failure = Some(format!(
+                "the mesh force or DTE extremes of the record at {:.1} rpm overflowed (not finite)",
+                model.pinion_speed_rpm()
+            ));
+            (f64::NAN, f64::NAN, f64::NAN, f64::NAN, None)
+        } else {
+            (fmin, fmax, dmin, dmax, impact)
+        };
+        let case = CaseResult {
+            parameter,
+            speed_rpm: model.pinion_speed_rpm(),
+            period_s,
+            section: pt.section.points().map(|p| [p[0], p[1]]).collect(),
+            classification: pt.classification,
+            exponent,
+            mesh_force_min_n: fmin,
+            mesh_force_max_n: fmax,
+            delta_min_m: dmin,
+            delta_max_m: dmax,
+            impact_state: impact,
+            steps_per_mesh_period: m,
+            failure,
+            initial_state: pt.initial_state,
+            final_state: pt.final_state,
+        };
+        (case, trajectory)
+    }
 }
 
 /// Runs the cases `parameters`, the model of each built by `build`, in the
@@ -289,6 +349,46 @@ pub(crate) fn run_cases<B>(
 where
     B: Fn(f64) -> Result<GearDynamics> + Sync,
 {
+    run_cases_on(
+        parameters,
+        build,
+        start,
+        params,
+        hooks,
+        reversed,
+        StudyEngine::Lanes,
+    )
+}
+
+/// How the independent cases of a study are integrated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StudyEngine {
+    /// Four consecutive cases together in SIMD lanes (AVX2 where the CPU
+    /// has it), the default; the same results as [`StudyEngine::Scalar`]
+    /// in every field (see [`crate::dynamics::GearLanes`] and the
+    /// `studies::lanes` module for the cases run alone all the same).
+    Lanes,
+    /// Every case alone, by the scalar step (the reference).
+    Scalar,
+}
+
+/// [`run_cases`] with the engine `engine` for the independent runs (groups
+/// of four consecutive cases in lanes, in parallel over the groups, or each
+/// case alone in parallel over the cases).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn run_cases_on<B>(
+    parameters: &[f64],
+    build: &B,
+    start: Option<&[f64]>,
+    params: &StudyParams,
+    hooks: Hooks<'_>,
+    reversed: bool,
+    engine: StudyEngine,
+) -> Result<Study>
+where
+    B: Fn(f64) -> Result<GearDynamics> + Sync,
+{
     params.validate()?;
     let one = |p: f64, s: Option<&[f64]>| -> Result<CaseResult> {
         let model = build(p)?;
@@ -296,7 +396,34 @@ where
         hooks.report(&c);
         Ok(c)
     };
+    // A group of consecutive cases in lanes, or each alone where the group
+    // is not for lanes (a model that cannot be built among them included:
+    // its error is then the one the case alone gives).
+    let group = |ps: &[f64]| -> Vec<Result<CaseResult>> {
+        let isa = lane_isa();
+        let models: Option<Vec<GearDynamics>> = ps.iter().map(|&p| build(p).ok()).collect();
+        let lanes = models.and_then(|m| super::lanes::run_group(&m, ps, start, params, isa));
+        match lanes {
+            Some(cases) => {
+                for c in cases.iter().flatten() {
+                    hooks.report(c);
+                }
+                cases
+            }
+            None => ps.iter().map(|&p| one(p, start)).collect(),
+        }
+    };
     let mut cases = match params.mode {
+        SweepMode::Independent if !reversed && engine == StudyEngine::Lanes => {
+            let out: Vec<Option<Vec<Result<CaseResult>>>> = parameters
+                .par_chunks(LANES)
+                .map(|ps| (!hooks.cancelled()).then(|| group(ps)))
+                .collect();
+            out.into_iter()
+                .flatten()
+                .flatten()
+                .collect::<Result<Vec<_>>>()?
+        }
         SweepMode::Independent if !reversed => {
             let out: Vec<Option<Result<CaseResult>>> = parameters
                 .par_iter()

@@ -3,6 +3,7 @@
 //! the step and settling studies behind the sweep defaults.
 
 mod common;
+mod lanes;
 mod relative;
 mod settings;
 mod sweep;
