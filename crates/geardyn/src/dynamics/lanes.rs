@@ -78,6 +78,10 @@ pub struct GearLanes<'a> {
     zeta_m: F64x4,
     zeta_gap: F64x4,
     st: F64x4,
+    /// Full projection `w` and the SI scales, for the samples of a record.
+    w: [F64x4; DOF],
+    length_scale: F64x4,
+    k_mean: F64x4,
     a: [F64x4; DOF],
     d: [F64x4; DOF],
     wm: [F64x4; DOF],
@@ -124,6 +128,9 @@ impl<'a> GearLanes<'a> {
             zeta_m: v(&|l| c[l].zeta_m),
             zeta_gap: v(&|l| c[l].zeta_gap),
             st: v(&|l| c[l].w[1]),
+            w: arr6(&|l, j| c[l].w[j]),
+            length_scale: v(&|l| models[l.min(models.len() - 1)].length_scale()),
+            k_mean: v(&|l| models[l.min(models.len() - 1)].mean_stiffness()),
             a: arr6(&|l, j| c[l].a[j]),
             d: arr6(&|l, j| c[l].d[j]),
             wm: arr6(&|l, j| c[l].wm[j]),
@@ -179,6 +186,49 @@ impl<'a> GearLanes<'a> {
         let zeta = contact.gt_select(self.bhat, self.zeta_m, self.zeta_gap);
         let slope = contact.gt_select(self.bhat, exc.kappa, zero);
         (exc.kappa * dead + zeta * dl, slope, zeta)
+    }
+
+    /// The dynamic transmission error delta \[m\] and the mesh force
+    /// \[N\] of the reduced states `r` for the excitation `exc`, as
+    /// [`super::RelativeDynamics::delta`] and
+    /// [`super::RelativeDynamics::mesh_force`] compute them (Lambda summed
+    /// over the expanded state `P2 = 0` from `-e` in index order, then
+    /// scaled to SI): the samples of a record's extremes.
+    #[inline(always)]
+    pub fn sample_relative(&self, exc: &LaneExcitation, r: &[F64x4]) -> (F64x4, F64x4) {
+        let zero = F64x4::splat(0.0);
+        let x = [r[0], r[1], r[4], r[2], r[3], zero];
+        let xd = [r[5], r[6], r[9], r[7], r[8], zero];
+        let (mut l, mut dl) = (-exc.te, -exc.te_rate);
+        for j in 0..DOF {
+            l = l + self.w[j] * x[j];
+            dl = dl + self.w[j] * xd[j];
+        }
+        let (phi, _, _) = self.mesh(exc, l, dl);
+        (l * self.length_scale, phi * self.k_mean * self.length_scale)
+    }
+
+    /// `steps` RK4 steps of the reduced model, with its tangent vector when
+    /// `z.len()` is [`TANGENT_STATES`] (else `z` is the reduced state), on
+    /// `isa` (clock as [`GearLanes::advance_full`]), and before each step
+    /// the sample of [`GearLanes::sample_relative`] at its start appended to
+    /// `delta[l]` and `force[l]` for each lane `l < lanes()`.
+    pub fn advance_sampled(
+        &self,
+        isa: LaneIsa,
+        clock: LaneClock,
+        z: &mut [F64x4],
+        steps: u64,
+        delta: &mut [Vec<f64>],
+        force: &mut [Vec<f64>],
+    ) {
+        if let Ok(z) = <&mut [F64x4; TANGENT_STATES]>::try_from(&mut *z) {
+            dispatch(isa, SampledTangent(self, clock, z, steps, delta, force));
+        } else {
+            let r: &mut [F64x4; RELATIVE_STATES] =
+                z.try_into().expect("a reduced or a tangent state");
+            dispatch(isa, SampledRelative(self, clock, r, steps, delta, force));
+        }
     }
 
     /// `dx/dtau` of the full model (12 states) for the excitation `exc`.
@@ -422,6 +472,41 @@ macro_rules! advance_kernel {
 advance_kernel!(AdvanceFull, STATES, step_full);
 advance_kernel!(AdvanceRelative, RELATIVE_STATES, step_relative);
 advance_kernel!(AdvanceTangent, TANGENT_STATES, step_tangent);
+
+/// Kernels of [`GearLanes::advance_sampled`].
+macro_rules! sampled_kernel {
+    ($name:ident, $n:expr, $rhs:ident) => {
+        struct $name<'l, 'a>(
+            &'l GearLanes<'a>,
+            LaneClock,
+            &'l mut [F64x4; $n],
+            u64,
+            &'l mut [Vec<f64>],
+            &'l mut [Vec<f64>],
+        );
+
+        impl LaneKernel for $name<'_, '_> {
+            type Output = ();
+            #[inline(always)]
+            fn run(self) {
+                let $name(lanes, clock, x, steps, delta, force) = self;
+                let mut y = *x;
+                for k in clock.k0..clock.k0 + steps {
+                    let e = lanes.nodes(clock.at(k), clock.h);
+                    let (d, f) = lanes.sample_relative(&e[0], &y);
+                    for l in 0..lanes.lanes {
+                        delta[l].push(d.0[l]);
+                        force[l].push(f.0[l]);
+                    }
+                    rk4_lanes(&mut y, clock.h, &$rhs(lanes, &e));
+                }
+                *x = y;
+            }
+        }
+    };
+}
+sampled_kernel!(SampledTangent, TANGENT_STATES, Tangent);
+sampled_kernel!(SampledRelative, RELATIVE_STATES, Relative);
 
 /// A run of forced steps (`t += h`).
 struct Forced<'l, 'a>(

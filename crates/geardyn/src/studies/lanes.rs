@@ -2,16 +2,21 @@
 //! ([`crate::dynamics::GearLanes`]).
 //!
 //! The independent runs of a study (a speed bifurcation, a parameter or
-//! fault evolution) are grouped by list position, four consecutive cases a
-//! group, and each group integrates its four reduced models together: the
+//! fault evolution) are grouped by list position, up to four consecutive
+//! cases with the same steps per mesh period a group (at low speed the step
+//! rules give nearly every speed its own count: groups of one or two
+//! there), and each group integrates its four reduced models together: the
 //! state-only steps of the transient, then the steps with the tangent vector
 //! (the Lyapunov exponent) of the alignment and the record. Everything else
 //! a case does per period stays per lane and is the scalar path's code: the
 //! finiteness checks at the ends of the periods, the Benettin
 //! renormalisation of the tangent vector
 //! (`analysis::propagate::Propagator::renormalise`), the section point of
-//! delta and its rate, the stored samples of the record and their extremes,
-//! the label. The lane steps give each lane's state to the bit
+//! delta and its rate, the label. The samples of the record's extremes
+//! (delta and the mesh force at the start of every `sample_stride`-th step)
+//! are taken in the lanes from the step's own excitation, with the
+//! operations of `RelativeDynamics::delta` and `mesh_force`, instead of
+//! being stored and recomputed. The lane steps give each lane's state to the bit
 //! (`dynamics::lanes`), the periodic work is the same code on the same
 //! numbers, and so each case of a group equals the case run alone
 //! ([`super::run_case`]) in every field (`tests/studies/lanes.rs`), whatever
@@ -20,23 +25,23 @@
 //! Run alone (by the scalar path) instead, case by case: a group in which a
 //! model cannot be built or checked (its error is then the scalar path's),
 //! a model whose stiffness is a Fourier fit, a group whose cases differ in
-//! steps per period or transient length (a very low speed raises the steps
-//! per mesh period), a start state that is not finite. Continuations are
+//! steps per period or transient length, a start state that is not finite. Continuations are
 //! sequential by nature (each case starts from the previous one's end) and
 //! run alone.
 
 use crate::analysis::{
     initial_direction, non_finite, point_of_run, weighted_norm, GrowthAccumulator,
-    LyapunovEstimate, LyapunovMethod, Observable, Section, SectionRun, SweepCase, Trajectory,
+    LyapunovEstimate, LyapunovMethod, Observable, Section, SectionRun, SweepCase,
 };
 use crate::dynamics::{
-    GearDynamics, GearLanes, LaneClock, RelativeDynamics, RELATIVE_STATES, TANGENT_STATES,
+    summarize, GearDynamics, GearLanes, LaneClock, RelativeDynamics, RELATIVE_STATES,
+    TANGENT_STATES,
 };
 use crate::error::{Error, Result};
 use crate::ode::lanes::{lane, set_lane, F64x4, LaneIsa, LANES};
 
 use super::params::StudyParams;
-use super::run::{case_observable, case_summary, CasePlan, CaseResult};
+use super::run::{case_observable, CasePlan, CaseResult};
 
 /// Runs the cases `parameters` (1 to [`LANES`]) of the models `models`
 /// from `start` together in lanes on `isa`; `None` when the group is not
@@ -73,14 +78,17 @@ pub(crate) fn run_group(
             .into_iter()
             .zip(runs)
             .zip(models.iter().zip(parameters))
-            .map(|((plan, run), (model, &parameter))| {
+            .map(|((plan, (run, delta, force)), (model, &parameter))| {
                 let sp = plan.sweep.section.clone();
                 let case = SweepCase {
                     system: plan.sys.clone(),
                     period: plan.period_tau,
                 };
-                let summary =
-                    |_: &f64, s: &RelativeDynamics, run: &SectionRun| case_summary(s, run, false);
+                // The summary of the samples taken in the lanes: what
+                // `case_summary` computes from the stored trajectory.
+                let summary = |_: &f64, s: &RelativeDynamics, _: &SectionRun| {
+                    (summarize(s.model(), &delta, &force), None)
+                };
                 let pt = point_of_run(
                     &parameter,
                     &case,
@@ -97,6 +105,9 @@ pub(crate) fn run_group(
     )
 }
 
+/// A lane's run and its record's samples (delta, mesh force).
+type LaneRun = (Result<SectionRun>, Vec<f64>, Vec<f64>);
+
 /// Per-lane bookkeeping of a group's run.
 struct LaneRecord {
     h: f64,
@@ -105,7 +116,10 @@ struct LaneRecord {
     failure: Option<Error>,
     values: Vec<f64>,
     acc: Option<GrowthAccumulator>,
-    traj: Option<Trajectory>,
+    /// The record's samples (delta \[m\], mesh force \[N\]), every
+    /// `store_stride`-th step, as the scalar path's stored trajectory gives them.
+    delta: Vec<f64>,
+    force: Vec<f64>,
 }
 
 impl LaneRecord {
@@ -118,11 +132,7 @@ impl LaneRecord {
 /// loop of `analysis::section::stroboscopic_section` with the
 /// tangent-method propagator, its steps four lanes at a time. `None` when
 /// the exponent options are refused (the scalar path then reports it).
-fn sections(
-    lanes: &GearLanes<'_>,
-    plans: &[CasePlan],
-    isa: LaneIsa,
-) -> Option<Vec<Result<SectionRun>>> {
+fn sections(lanes: &GearLanes<'_>, plans: &[CasePlan], isa: LaneIsa) -> Option<Vec<LaneRun>> {
     const N: usize = RELATIVE_STATES;
     let nl = plans.len();
     let sp = &plans[0].sweep.section;
@@ -135,6 +145,10 @@ fn sections(
     };
     let w = opts.weights.as_deref();
     let m = sp.steps_per_period as u64;
+    let cap = match sp.store_stride {
+        0 => 0,
+        s => sp.points * sp.steps_per_period / s + 1,
+    };
     let mut rec: Vec<LaneRecord> = plans
         .iter()
         .map(|p| LaneRecord {
@@ -144,14 +158,8 @@ fn sections(
             failure: None,
             values: Vec::with_capacity(sp.points * 2),
             acc: tangent.then(|| GrowthAccumulator::new(p.sweep.section.period, sp.points, opts)),
-            traj: (sp.store_stride > 0).then(|| {
-                let cap = sp.points * sp.steps_per_period / sp.store_stride + 1;
-                Trajectory {
-                    dim: N,
-                    t: Vec::with_capacity(cap),
-                    y: Vec::with_capacity(cap * N),
-                }
-            }),
+            delta: Vec::with_capacity(cap),
+            force: Vec::with_capacity(cap),
         })
         .collect();
     let clock = LaneClock {
@@ -213,20 +221,28 @@ fn sections(
     for _ in 0..sp.points {
         let mut i = 0;
         while i < m {
-            let state = if tangent { &z[..N] } else { &r[..] };
+            let c = LaneClock { k0: k, ..clock };
+            let y: &mut [F64x4] = if tangent { &mut z } else { &mut r };
             let mut run = m - i;
-            if stride > 0 {
-                if recorded % stride == 0 {
-                    for (l, lr) in rec.iter_mut().enumerate() {
-                        if let Some(tr) = lr.traj.as_mut() {
-                            tr.t.push(lr.t0 + k as f64 * lr.h);
-                            tr.y.extend(state.iter().map(|v| v.0[l]));
-                        }
-                    }
+            if stride > 0 && recorded % stride == 0 {
+                // The sampled step (every step of a period when the stride is 1).
+                let sampled = if stride == 1 { run } else { 1 };
+                let (mut d, mut f): (Vec<Vec<f64>>, Vec<Vec<f64>>) = rec
+                    .iter_mut()
+                    .map(|lr| (std::mem::take(&mut lr.delta), std::mem::take(&mut lr.force)))
+                    .unzip();
+                lanes.advance_sampled(isa, c, y, sampled, &mut d, &mut f);
+                for ((lr, d), f) in rec.iter_mut().zip(d).zip(f) {
+                    (lr.delta, lr.force) = (d, f);
                 }
+                k += sampled;
+                recorded += sampled;
+                i += sampled;
+                continue;
+            }
+            if stride > 0 {
                 run = run.min(stride - recorded % stride);
             }
-            let c = LaneClock { k0: k, ..clock };
             if tangent {
                 lanes.advance_tangent(isa, c, &mut z, run);
             } else {
@@ -265,10 +281,10 @@ fn sections(
     let state = if tangent { &z[..N] } else { &r[..] };
     if stride > 0 && recorded % stride == 0 {
         for (l, lr) in rec.iter_mut().enumerate() {
-            if let Some(tr) = lr.traj.as_mut() {
-                tr.t.push(lr.t0 + k as f64 * lr.h);
-                tr.y.extend(state.iter().map(|v| v.0[l]));
-            }
+            let y: Vec<f64> = state.iter().map(|v| v.0[l]).collect();
+            let t = lr.clock(k);
+            lr.delta.push(plans[l].sys.delta(t, &y));
+            lr.force.push(plans[l].sys.mesh_force(t, &y));
         }
     }
     Some(
@@ -276,7 +292,7 @@ fn sections(
             .enumerate()
             .map(|(l, lr)| {
                 if let Some(f) = lr.failure {
-                    return Err(f);
+                    return (Err(f), Vec::new(), Vec::new());
                 }
                 let final_time = lr.clock(k);
                 let final_state: Vec<f64> = state.iter().map(|v| v.0[l]).collect();
@@ -293,7 +309,7 @@ fn sections(
                         final_state: final_state.clone(),
                     }
                 });
-                Ok(SectionRun {
+                let run = SectionRun {
                     section: Section {
                         dim: 2,
                         period: lr.period,
@@ -301,10 +317,11 @@ fn sections(
                         values: lr.values,
                     },
                     exponent,
-                    trajectory: lr.traj,
+                    trajectory: None,
                     final_time,
                     final_state,
-                })
+                };
+                (Ok(run), lr.delta, lr.force)
             })
             .collect(),
     )

@@ -415,8 +415,30 @@ where
     };
     let mut cases = match params.mode {
         SweepMode::Independent if !reversed && engine == StudyEngine::Lanes => {
-            let out: Vec<Option<Vec<Result<CaseResult>>>> = parameters
-                .par_chunks(LANES)
+            // Groups of up to four consecutive cases with the same steps
+            // per mesh period (below about 1900 rpm for the seed pair the
+            // step rules give each speed its own); a case whose model
+            // cannot be built is a group of its own.
+            let keys: Vec<Option<usize>> = parameters
+                .par_iter()
+                .map(|&p| build(p).ok().map(|m| params.steps_for(&m)))
+                .collect();
+            let mut groups = Vec::with_capacity(parameters.len().div_ceil(LANES));
+            let mut i = 0;
+            while i < parameters.len() {
+                let mut j = i + 1;
+                while j < parameters.len()
+                    && j - i < LANES
+                    && keys[i].is_some()
+                    && keys[j] == keys[i]
+                {
+                    j += 1;
+                }
+                groups.push(&parameters[i..j]);
+                i = j;
+            }
+            let out: Vec<Option<Vec<Result<CaseResult>>>> = groups
+                .par_iter()
                 .map(|ps| (!hooks.cancelled()).then(|| group(ps)))
                 .collect();
             out.into_iter()
