@@ -18,8 +18,9 @@ rust_steps=${1:-5000000}
 py_steps=${2:-100000}
 profile=${BENCH_PROFILE:-release}
 
-cargo build -q --profile "$profile" -p geardyn --example rk4_steps
+cargo build -q --profile "$profile" -p geardyn --example rk4_steps --example rk4_lane_steps
 bin=target/$profile/examples/rk4_steps
+lane_bin=target/$profile/examples/rk4_lane_steps
 echo "cpu: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | xargs), $(grep -m1 'cpu MHz' /proc/cpuinfo | cut -d: -f2- | xargs) MHz; load average at the start: $(cut -d' ' -f1 /proc/loadavg) on $(nproc) CPUs"
 
 have_perf=""
@@ -86,3 +87,10 @@ if counters:
         print(f"Rust {event}: " + (f"{v / steps:.0f} per step" if v else "not counted on this machine"))
 print(f"(load average at the end: {os.getloadavg()[0]:.2f} on {os.cpu_count()} CPUs)")
 PY
+
+# The lane step (four trajectories per SIMD instruction) against the scalar
+# step in one run, and its ratio to the Python step.
+lanes=$("$lane_bin" compare 1000000)
+echo "$lanes"
+ns_lane=$(sed -E 's/.*lanes \([a-z0-9]+\) ([0-9.]+) ns\/step per trajectory.*/\1/' <<<"$lanes")
+python3 -c "import sys; print(f'Python / lane step per trajectory = {float(sys.argv[2]) / float(sys.argv[1]):.0f}')" "$ns_lane" "$ns_py"
