@@ -323,10 +323,10 @@ mod tests {
         for isa in [lane_isa(), LaneIsa::Baseline] {
             let mut y = [F64x4::splat(1.0), F64x4::splat(0.0)];
             dispatch(isa, Run(&mut y, h, w));
-            for l in 0..LANES {
+            for (l, &wl) in w.iter().enumerate() {
                 let (mut t, mut ys) = (0.0, [1.0, 0.0]);
                 for _ in 0..1000 {
-                    rk4_step(&Osc(w[l]), &mut t, &mut ys, h.0[l]);
+                    rk4_step(&Osc(wl), &mut t, &mut ys, h.0[l]);
                 }
                 assert_eq!(lane(&y, l), ys, "lane {l} on {isa}");
             }
