@@ -34,6 +34,7 @@
 #![warn(missing_docs)]
 
 pub mod analysis;
+pub mod diagnose;
 pub mod dynamics;
 pub mod error;
 pub mod faults;
@@ -42,6 +43,7 @@ pub mod geometry;
 pub mod indicators;
 pub mod ode;
 pub mod profile;
+pub mod sensor;
 pub mod severity;
 pub mod stiffness;
 pub mod studies;
