@@ -187,6 +187,10 @@ enum Command {
     },
     /// Finite element check of the mesh stiffness with Gmsh and CalculiX (2D plane strain).
     FeCheck(commands::fe_check::FeCheckArgs),
+    /// A synthetic housing-accelerometer recording with a tacho: recording.wav/.csv/.npy and recording.json.
+    Synth(commands::synth::SynthArgs),
+    /// From a vibration recording to the fault type, its size and how sure: summary.json, evidence, index.html.
+    Diagnose(commands::diagnose::DiagnoseArgs),
 }
 
 fn run(cli: Cli) -> Result<()> {
@@ -221,6 +225,8 @@ fn run(cli: Cli) -> Result<()> {
         Command::Bench { what } => commands::bench::run(&load()?, what),
         Command::Sweep(args) => commands::sweep::run(load, args),
         Command::FeCheck(args) => commands::fe_check::run(&load()?, args),
+        Command::Synth(args) => commands::synth::run(&load()?, args),
+        Command::Diagnose(args) => commands::diagnose::run(&load()?, args).map(|_| ()),
         Command::Indicators {
             fault,
             speed,

@@ -12,16 +12,23 @@
 //! - [`run`]: the runs built from a scenario (stiffness by either model with
 //!   one summary, simulation, speed and parameter studies, the geometry
 //!   summary), so that both front ends compute the same numbers to the bit;
-//!   [`severity`]: the indicators against a fault's size.
+//!   [`severity`]: the indicators against a fault's size;
+//!   [`sensor`], [`recording`] and [`diagnose`]: the `[sensor]` housing,
+//!   recording files (WAV, CSV, NPY with a JSON sidecar), synthetic
+//!   recordings and the diagnosis with its cached signature library.
 //! - [`is_input_error`]: which errors are the user's input (CLI exit code 2,
 //!   a Python `ValueError`).
 
+pub mod diagnose;
 pub mod faults;
+pub mod heldout;
 mod field;
 pub mod limits;
 pub mod readings;
+pub mod recording;
 pub mod run;
 pub mod scenario;
+pub mod sensor;
 pub mod severity;
 pub mod sweep;
 

@@ -56,6 +56,11 @@ pub struct Scenario {
     /// Checked against the pinion's tooth count when a study uses them.
     #[serde(default)]
     pub indicators: GearMetricOptions,
+    /// `[sensor]`: the housing between the bearings and the accelerometer
+    /// (`[[sensor.modes]]`); omitted, the library's default housing
+    /// ([`geardyn::sensor::HousingPath::default`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sensor: Option<crate::sensor::SensorToml>,
     /// Faults, each a `[[fault]]` table.
     #[serde(default, rename = "fault")]
     pub faults: Vec<FaultToml>,
@@ -609,6 +614,9 @@ impl Scenario {
     /// Range checks that the library does not make (the library checks the
     /// gear geometry itself when it is built).
     fn check(&self) -> Result<(), String> {
+        if let Some(sensor) = &self.sensor {
+            sensor.path().validate().map_err(|e| e.to_string())?;
+        }
         let d = &self.dynamics;
         let positive = [
             ("dynamics.pinion.mass_kg", d.pinion.mass_kg),

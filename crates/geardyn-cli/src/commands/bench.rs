@@ -25,6 +25,10 @@ pub enum BenchWhat {
     Bifurcation(BenchArgs),
     /// The sweep engine: 1 against 2 threads, overhead per point, store size per point.
     Sweep(super::bench_sweep::BenchSweepArgs),
+    /// Diagnosis of a synthetic recording (default 10 s at 50 kHz): cold library against warm.
+    Diagnose(super::bench_diagnose::BenchDiagnoseArgs),
+    /// The held-out evaluation of the diagnosis: detection, false alarms and severity error per SNR.
+    Heldout(super::bench_diagnose::HeldoutArgs),
 }
 
 /// `geardyn bench bifurcation` arguments.
@@ -76,6 +80,8 @@ pub fn run(scenario: &Scenario, what: &BenchWhat) -> Result<()> {
     let args = match what {
         BenchWhat::Bifurcation(a) => a,
         BenchWhat::Sweep(a) => return super::bench_sweep::run(scenario, a),
+        BenchWhat::Diagnose(a) => return super::bench_diagnose::run(scenario, a),
+        BenchWhat::Heldout(a) => return super::bench_diagnose::heldout(scenario, a),
     };
     let speeds = speed_grid(args.from, args.to, args.step)?;
     let (model, _) = scenario_model(scenario, &[], speeds[0])?;

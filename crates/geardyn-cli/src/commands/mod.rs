@@ -1,8 +1,10 @@
 //! One file per command.
 
 pub mod bench;
+pub mod bench_diagnose;
 pub mod bench_sweep;
 pub mod bifurcation;
+pub mod diagnose;
 pub mod evolve;
 pub mod fault_study;
 pub mod fe_check;
@@ -16,3 +18,4 @@ pub mod stiffness;
 pub mod stiffness_coupled;
 mod study_out;
 pub mod sweep;
+pub mod synth;

@@ -54,7 +54,7 @@
 
 use realfft::num_complex::Complex64;
 use serde::Serialize;
-use std::f64::consts::{PI, TAU};
+use std::f64::consts::TAU;
 
 use super::library::{FaultType, SignatureLibrary};
 use super::measured::MeasuredOrders;
@@ -69,14 +69,19 @@ pub struct EstimateSettings {
     pub max_mesh_harmonics: usize,
     /// Grid points per library step of severity (module documentation).
     pub interpolation_steps: usize,
+    /// Degree of the gain polynomial in the sideband number within each
+    /// band (0: one gain and phase per mesh harmonic).
+    pub gain_degree: usize,
 }
 
 impl Default for EstimateSettings {
-    /// 8 mesh harmonics, 5 grid points per library step.
+    /// 8 mesh harmonics, 5 grid points per library step, a quadratic gain
+    /// in each band.
     fn default() -> Self {
         EstimateSettings {
             max_mesh_harmonics: 8,
             interpolation_steps: 5,
+            gain_degree: 2,
         }
     }
 }
@@ -160,10 +165,14 @@ pub struct Estimate {
 
 /// A candidate's template and fit.
 struct Fit {
+    /// Residual at the best angle.
     rss: f64,
-    log_likelihood_noise1: (f64, f64, f64), // (G*, |G''|, E_X): for the likelihood once sigma is known
+    /// `|G''|` there.
+    curvature: f64,
+    /// The best angle.
     phase: f64,
-    template: Vec<Complex64>,
+    /// The fitted orders.
+    fitted: Vec<Complex64>,
 }
 
 /// `G(phi)` and `G''(phi)` from `R_d`, `d = -D..=D` (index `d + D`).
@@ -180,32 +189,105 @@ fn g_eval(r: &[Complex64], phi: f64) -> (f64, f64) {
     (g, g2)
 }
 
-fn fit_template(x: &[Complex64], s: Vec<Complex64>, bands: &[(usize, usize)], z: usize) -> Fit {
+/// The band's least-squares weights `W(b, a) = sum_qq' u_b^q (Gram^-1)_qq' u_a^q'`,
+/// `u = m / w`, for the gain polynomial of `degree` over the band's template
+/// powers `|S_m|^2` (index `m + w`); a tiny ridge keeps a template without
+/// sidebands (healthy) from a singular Gram matrix.
+fn band_weights(power: &[f64], w: usize, degree: usize) -> Vec<Vec<f64>> {
+    let q = degree + 1;
+    let u = |i: usize| (i as f64 - w as f64) / w.max(1) as f64;
+    let mut g = vec![vec![0.0; q]; q];
+    for (i, p) in power.iter().enumerate() {
+        for (a, row) in g.iter_mut().enumerate() {
+            for (b, v) in row.iter_mut().enumerate() {
+                *v += p * u(i).powi((a + b) as i32);
+            }
+        }
+    }
+    let trace: f64 = (0..q).map(|i| g[i][i]).sum();
+    for (i, row) in g.iter_mut().enumerate() {
+        row[i] += 1e-12 * trace;
+    }
+    let inv = invert_spd(&g);
+    let n = power.len();
+    let mut wts = vec![vec![0.0; n]; n];
+    for (b, row) in wts.iter_mut().enumerate() {
+        for (a, v) in row.iter_mut().enumerate() {
+            let mut acc = 0.0;
+            for (qi, inv_row) in inv.iter().enumerate() {
+                for (qj, x) in inv_row.iter().enumerate() {
+                    acc += u(b).powi(qi as i32) * x * u(a).powi(qj as i32);
+                }
+            }
+            *v = acc;
+        }
+    }
+    wts
+}
+
+/// Inverse of a small symmetric positive definite matrix (Gauss-Jordan
+/// with partial pivoting).
+fn invert_spd(g: &[Vec<f64>]) -> Vec<Vec<f64>> {
+    let n = g.len();
+    let mut a: Vec<Vec<f64>> = g.to_vec();
+    let mut inv: Vec<Vec<f64>> = (0..n).map(|i| (0..n).map(|j| f64::from(u8::from(i == j))).collect()).collect();
+    for c in 0..n {
+        let p = (c..n)
+            .max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))
+            .unwrap_or(c);
+        a.swap(c, p);
+        inv.swap(c, p);
+        let d = a[c][c];
+        if d == 0.0 {
+            continue;
+        }
+        for j in 0..n {
+            a[c][j] /= d;
+            inv[c][j] /= d;
+        }
+        for r in 0..n {
+            if r != c {
+                let f = a[r][c];
+                for j in 0..n {
+                    a[r][j] -= f * a[c][j];
+                    inv[r][j] -= f * inv[c][j];
+                }
+            }
+        }
+    }
+    inv
+}
+
+fn fit_template(
+    x: &[Complex64],
+    s: Vec<Complex64>,
+    bands: &[(usize, usize)],
+    z: usize,
+    degree: usize,
+) -> Fit {
     let w = (z - 1) / 2;
     let dd = 2 * w;
     let mut r = vec![Complex64::new(0.0, 0.0); 2 * dd + 1];
     let mut ex = 0.0;
-    let mut g_const = 0.0;
-    for (h, &(lo, hi)) in bands.iter().enumerate() {
-        let centre = (h + 1) * z;
-        let e: f64 = (lo..=hi).map(|k| s[k].norm_sqr()).sum();
+    let mut weights = Vec::with_capacity(bands.len());
+    for &(lo, hi) in bands {
         ex += (lo..=hi).map(|k| x[k].norm_sqr()).sum::<f64>();
-        if e <= 0.0 {
+        let power: Vec<f64> = (lo..=hi).map(|k| s[k].norm_sqr()).collect();
+        if power.iter().sum::<f64>() <= 0.0 {
+            weights.push(None);
             continue;
         }
+        let wts = band_weights(&power, w, degree);
         let p: Vec<Complex64> = (lo..=hi).map(|k| x[k] * s[k].conj()).collect();
-        let m0 = centre - w; // order of p[0] is m = -w + (lo - m0)
-        let off = lo - m0;
         for (a, pa) in p.iter().enumerate() {
             for (b, pb) in p.iter().enumerate() {
                 // d = m_a - m_b
-                let d = (a + off) as isize - (b + off) as isize;
-                r[(d + dd as isize) as usize] += pa * pb.conj() / e;
+                let d = a as isize - b as isize;
+                r[(d + dd as isize) as usize] += pa * pb.conj() * wts[b][a];
             }
         }
-        g_const += p.iter().sum::<Complex64>().norm_sqr() / e;
+        weights.push(Some(wts));
     }
-    let _ = g_const;
     let grid = 16 * (dd + 1);
     let (mut best_phi, mut best_g) = (0.0, f64::NEG_INFINITY);
     for i in 0..grid {
@@ -231,11 +313,24 @@ fn fit_template(x: &[Complex64], s: Vec<Complex64>, bands: &[(usize, usize)], z:
     let phi = 0.5 * (a + b);
     let (g, g2) = g_eval(&r, phi);
     let (phase, g) = if g >= best_g { (phi, g) } else { (best_phi, best_g) };
+    // The fitted orders at the best angle: c = Gram^-1 v per band, applied
+    // through the weights: X^_k = S_k e^{-i k phi} sum_a W(m_k, a) P_a e^{i k_a phi}.
+    let mut fitted = vec![Complex64::new(0.0, 0.0); x.len()];
+    for (&(lo, hi), wts) in bands.iter().zip(&weights) {
+        let Some(wts) = wts else { continue };
+        let v: Vec<Complex64> = (lo..=hi)
+            .map(|k| x[k] * s[k].conj() * Complex64::from_polar(1.0, k as f64 * phase))
+            .collect();
+        for (i, k) in (lo..=hi).enumerate() {
+            let gain: Complex64 = v.iter().enumerate().map(|(a, va)| va * wts[i][a]).sum();
+            fitted[k] = s[k] * Complex64::from_polar(1.0, -(k as f64) * phase) * gain;
+        }
+    }
     Fit {
         rss: (ex - g).max(0.0),
-        log_likelihood_noise1: (g, g2.abs(), ex),
+        curvature: g2.abs(),
         phase: phase.rem_euclid(TAU),
-        template: s,
+        fitted,
     }
 }
 
@@ -317,22 +412,21 @@ pub fn estimate(
         use rayon::prelude::*;
         cands
             .into_par_iter()
-            .map(|(f, sev, s)| (f, sev, fit_template(x, s, &bands, z)))
+            .map(|(f, sev, s)| (f, sev, fit_template(x, s, &bands, z, settings.gain_degree)))
             .collect()
     };
     let k_bins = bands.len() * (2 * w + 1);
     let rss_min = fits.iter().map(|f| f.2.rss).fold(f64::INFINITY, f64::min);
-    let dof = (k_bins - harmonics - 1).max(1) as f64;
+    let dof = (k_bins.saturating_sub(harmonics * (settings.gain_degree + 1) + 1)).max(1) as f64;
     let sigma2 = measured.noise_variance.max(rss_min / dof).max(f64::MIN_POSITIVE);
     let mut out_fits = Vec::with_capacity(fits.len());
     for (f, sev, fit) in &fits {
-        let (g, g2, _) = fit.log_likelihood_noise1;
+        let g2 = fit.curvature;
         let mut ll = -fit.rss / sigma2;
         if *f != FaultType::Healthy && g2 > 0.0 {
             // Laplace over phi with a uniform prior, capped at the maximum.
             ll += (0.5 * (TAU * sigma2 / g2).ln() - TAU.ln()).min(0.0);
         }
-        let _ = g;
         out_fits.push(CandidateFit {
             fault: *f,
             severity: *sev,
@@ -401,23 +495,7 @@ pub fn estimate(
                 acc
             }
         });
-    let best = &fits[bi].2;
-    let mut best_fit_orders = vec![Complex64::new(0.0, 0.0); x.len()];
-    for &(lo, hi) in &bands {
-        let s = &best.template;
-        let e: f64 = (lo..=hi).map(|k| s[k].norm_sqr()).sum();
-        if e <= 0.0 {
-            continue;
-        }
-        let c: Complex64 = (lo..=hi)
-            .map(|k| x[k] * s[k].conj() * Complex64::from_polar(1.0, k as f64 * best.phase))
-            .sum::<Complex64>()
-            / e;
-        for k in lo..=hi {
-            best_fit_orders[k] = c * s[k] * Complex64::from_polar(1.0, -(k as f64) * best.phase);
-        }
-    }
-    let _ = PI;
+    let best_fit_orders = fits[bi].2.fitted.clone();
     Ok(Estimate {
         fault_type,
         probabilities,
@@ -479,7 +557,7 @@ mod tests {
             .map(|k| Complex64::new((k as f64 * 1.3).cos(), (k as f64 * 0.7).sin()))
             .collect();
         let bands = vec![(z - w, z + w), (2 * z - w, 2 * z + w)];
-        let fit = fit_template(&x, s.clone(), &bands, z);
+        let fit = fit_template(&x, s.clone(), &bands, z, 0);
         let rss_at = |phi: f64| -> f64 {
             let mut rss = 0.0;
             for &(lo, hi) in &bands {
