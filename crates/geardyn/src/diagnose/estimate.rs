@@ -40,6 +40,17 @@
 //! orders' frequencies through the path by its fraction, which the gains
 //! absorb at each harmonic.
 //!
+//! # Gain polynomial
+//! A real housing's gain varies within a band (a resonance near a mesh
+//! harmonic): `c_h` is a polynomial of degree `gain_degree` in `u = m / w`,
+//! `c_h(u) = sum_q c_hq u^q`, fitted by linear least squares for each `phi`
+//! (`RSS(phi) = sum |X|^2 - v^H Gram^-1 v` with `Gram_qq' = sum |S_m|^2 u^(q+q')`,
+//! `v_q = sum X_k conj(S_k) u^q e^{i k phi}`, still a trigonometric polynomial
+//! in `phi` of degree `2 w`). The terms beyond the constant can only act on a
+//! signature with sidebands, so the fault candidates pay Schwarz's penalty
+//! (G. Schwarz, "Estimating the dimension of a model", Ann. Stat. 6(2),
+//! 1978) of `ln(2 K)` per such complex coefficient against the healthy one.
+//!
 //! # Posterior
 //! The prior is 1/3 on each fault type and, within crack and spall, uniform
 //! over the severity grid: the library's severities with
@@ -419,13 +430,20 @@ pub fn estimate(
     let rss_min = fits.iter().map(|f| f.2.rss).fold(f64::INFINITY, f64::min);
     let dof = (k_bins.saturating_sub(harmonics * (settings.gain_degree + 1) + 1)).max(1) as f64;
     let sigma2 = measured.noise_variance.max(rss_min / dof).max(f64::MIN_POSITIVE);
+    // Schwarz's criterion for the gain polynomial's terms beyond the
+    // constant, which only a signature with sidebands can use: ln(n) per
+    // complex parameter (two real ones, n = 2 K real data).
+    let gain_penalty = (harmonics * settings.gain_degree) as f64 * ((2 * k_bins) as f64).ln();
     let mut out_fits = Vec::with_capacity(fits.len());
     for (f, sev, fit) in &fits {
         let g2 = fit.curvature;
         let mut ll = -fit.rss / sigma2;
-        if *f != FaultType::Healthy && g2 > 0.0 {
-            // Laplace over phi with a uniform prior, capped at the maximum.
-            ll += (0.5 * (TAU * sigma2 / g2).ln() - TAU.ln()).min(0.0);
+        if *f != FaultType::Healthy {
+            if g2 > 0.0 {
+                // Laplace over phi with a uniform prior, capped at the maximum.
+                ll += (0.5 * (TAU * sigma2 / g2).ln() - TAU.ln()).min(0.0);
+            }
+            ll -= gain_penalty;
         }
         out_fits.push(CandidateFit {
             fault: *f,
