@@ -153,7 +153,8 @@ pub fn run(scenario: &Scenario, settings: &HeldOutSettings, cache_dir: Option<&P
                 FaultType::Crack => settings.smallest.0 + u * (severity_range(&grid, f) - 5.0 - settings.smallest.0),
                 FaultType::Spall => settings.smallest.1 + u * (severity_range(&grid, f) - 5.0 - settings.smallest.1),
             };
-            truths.push((f, sev, ((i * 7 + 3) as u32) % z, i));
+            // Any tooth but the library's tooth 0.
+            truths.push((f, sev, 1 + ((i * 7 + 3) as u32) % (z - 1), i));
         }
     }
     // Build (or read) the library once before the trials run in parallel.

@@ -256,13 +256,22 @@ fn write(d: &Diagnosis, args: &DiagnoseArgs, w: &Written<'_>) -> Result<()> {
             num(d.residual[i]),
         ]);
     }
-    let mut fits = Csv::new(&["fault_type", "severity", "unit", "log_likelihood", "rss_m2_per_s4", "phase_deg"]);
+    let mut fits = Csv::new(&[
+        "fault_type",
+        "severity",
+        "unit",
+        "log_likelihood",
+        "log_likelihood_at_record_noise",
+        "rss_m2_per_s4",
+        "phase_deg",
+    ]);
     for f in &e.fits {
         fits.row(&[
             f.fault.name().to_string(),
             num(f.severity),
             f.fault.unit().to_string(),
             num(f.log_likelihood),
+            num(f.log_likelihood_noise),
             num(f.rss),
             num(f.phase_rad.to_degrees()),
         ]);
@@ -278,18 +287,54 @@ fn write(d: &Diagnosis, args: &DiagnoseArgs, w: &Written<'_>) -> Result<()> {
         "note": "NA4* and NB4* against the recording's own running average (no healthy reference recording given)",
     });
     let angle: Vec<f64> = (0..TSA_POINTS).map(|i| 360.0 * i as f64 / TSA_POINTS as f64).collect();
+    // The TSA around the residual's largest excursion (the faulty tooth's
+    // mesh, for a local fault), four mesh periods either side.
+    let peak = d
+        .residual
+        .iter()
+        .enumerate()
+        .fold((0, 0.0f64), |b, (i, v)| if v.abs() > b.1 { (i, v.abs()) } else { b })
+        .0;
+    let teeth = e.bands.first().map_or(29, |b| (b.0 + b.1) / 2);
+    let half = 4.0 * 360.0 / teeth as f64;
+    let centre = angle[peak];
+    let window = |v: &[f64]| -> Vec<(f64, f64)> {
+        (0..TSA_POINTS)
+            .map(|i| {
+                let mut a = angle[i] - centre;
+                if a > 180.0 {
+                    a -= 360.0;
+                }
+                if a < -180.0 {
+                    a += 360.0;
+                }
+                (a + centre, v[i])
+            })
+            .filter(|(a, _)| (a - centre).abs() <= half)
+            .collect::<Vec<_>>()
+    };
+    let sorted = |mut v: Vec<(f64, f64)>| {
+        v.sort_by(|a, b| a.0.total_cmp(&b.0));
+        v
+    };
     let lmax = e.fits.iter().map(|f| f.log_likelihood).fold(f64::NEG_INFINITY, f64::max);
+    let floor = -500.0;
     let curve = |f: FaultType| -> Vec<(f64, f64)> {
         e.fits
             .iter()
             .filter(|c| c.fault == f)
-            .map(|c| (c.severity, (c.log_likelihood - lmax).max(-200.0)))
+            .map(|c| (c.severity, (c.log_likelihood - lmax).max(floor)))
             .collect()
     };
-    let healthy_ll = e.fits.iter().find(|c| c.fault == FaultType::Healthy).map_or(0.0, |c| (c.log_likelihood - lmax).max(-200.0));
+    let healthy_ll = e
+        .fits
+        .iter()
+        .find(|c| c.fault == FaultType::Healthy)
+        .map_or(0.0, |c| (c.log_likelihood - lmax).max(floor));
+    let level = |top: f64| vec![(0.0, healthy_ll), (top, healthy_ll)];
     let grid_fig = Grid::new(2, 2)
         .title(format!(
-            "diagnosis: {} (P = {:.3}), severity {:.1} [{:.1}, {:.1}] {}, {:.1} rpm, {} revolutions",
+            "{}: P = {:.3}, severity {:.1} [{:.1}, {:.1}] {} (90 %), {:.1} rpm, {} revolutions",
             e.fault_type.name(),
             e.probabilities.of(e.fault_type),
             e.severity.estimate,
@@ -300,31 +345,31 @@ fn write(d: &Diagnosis, args: &DiagnoseArgs, w: &Written<'_>) -> Result<()> {
             d.revolutions
         ))
         .panel(
-            Figure::new("TSA in the matched mesh-harmonic bands: measured and best fit")
+            Figure::new("TSA in the matched bands: measured, best fit")
                 .x_label("pinion angle [deg]")
                 .y_label("acceleration [m/s^2]")
-                .series(Series::from_xy(crate::plot::SeriesKind::Line, "measured", &angle, &d.tsa_bands))
-                .series(Series::from_xy(crate::plot::SeriesKind::Line, "best fit", &angle, &d.best_fit)),
+                .series(Series::line("measured", sorted(window(&d.tsa_bands))))
+                .series(Series::line("best fit", sorted(window(&d.best_fit)))),
         )
         .panel(
-            Figure::new("Residual signal of the TSA (shaft orders and mesh harmonics removed)")
+            Figure::new("Residual signal of the TSA")
                 .x_label("pinion angle [deg]")
                 .y_label("acceleration [m/s^2]")
                 .series(Series::from_xy(crate::plot::SeriesKind::Line, "", &angle, &d.residual)),
         )
         .panel(
-            Figure::new("Log likelihood over crack percentage (healthy: dashed level)")
+            Figure::new("Log likelihood over crack size")
                 .x_label("crack percentage [%]")
                 .y_label("log likelihood - max [-]")
                 .series(Series::line("crack", curve(FaultType::Crack)))
-                .series(Series::line("healthy", vec![(0.0, healthy_ll), (grid.crack_pct.last().copied().unwrap_or(75.0), healthy_ll)])),
+                .series(Series::line("healthy", level(grid.crack_pct.last().copied().unwrap_or(75.0)))),
         )
         .panel(
-            Figure::new("Log likelihood over spall length (healthy: level)")
+            Figure::new("Log likelihood over spall size")
                 .x_label("spall length [mm]")
                 .y_label("log likelihood - max [-]")
                 .series(Series::line("spall", curve(FaultType::Spall)))
-                .series(Series::line("healthy", vec![(0.0, healthy_ll), (grid.spall_mm.last().copied().unwrap_or(70.0), healthy_ll)])),
+                .series(Series::line("healthy", level(grid.spall_mm.last().copied().unwrap_or(70.0)))),
         );
     let png = grid_fig.render_png()?;
     let svg = grid_fig.render_svg()?;

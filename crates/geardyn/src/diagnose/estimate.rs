@@ -29,9 +29,9 @@
 //! method (`(1/2pi) int e^{G/sigma^2} dphi ~ e^{G*/sigma^2} sqrt(2 pi sigma^2 / |G''|) / 2pi`,
 //! capped at the maximum's value); the healthy signature has no sidebands,
 //! so `G` does not depend on `phi` and no such term arises. The noise level
-//! is `sigma^2 = max(s^2, RSS_min / (K - H - 1))`: the scatter of the
+//! is `sigma^2 = max(s^2, RSS_min / (K - H (p + 1) - 1))`: the scatter of the
 //! records ([`MeasuredOrders`]) or the best candidate's residual per degree
-//! of freedom (`K` orders, `H` gains and `phi`) when that is larger, so a
+//! of freedom (`K` orders, `H` gain polynomials of `p + 1` terms and `phi`) when that is larger, so a
 //! model error beyond the noise (a path that varies within a band, a speed
 //! error, the model's own approximations) widens the posterior instead of
 //! making it overconfident (the reduced-chi-square scaling of weighted
@@ -47,12 +47,21 @@
 //! (`RSS(phi) = sum |X|^2 - v^H Gram^-1 v` with `Gram_qq' = sum |S_m|^2 u^(q+q')`,
 //! `v_q = sum X_k conj(S_k) u^q e^{i k phi}`, still a trigonometric polynomial
 //! in `phi` of degree `2 w`). The terms beyond the constant can only act on a
-//! signature with sidebands, so the fault candidates pay Schwarz's penalty
-//! (G. Schwarz, "Estimating the dimension of a model", Ann. Stat. 6(2),
-//! 1978) of `ln(2 K)` per such complex coefficient against the healthy one.
+//! signature with sidebands, so the fault candidates pay Akaike's penalty
+//! (H. Akaike, "A new look at the statistical model identification", IEEE
+//! Trans. Autom. Control 19(6), 1974: one unit of log likelihood per real
+//! parameter) of 2 per such complex coefficient against the healthy one.
+//! (Schwarz's `ln(2 K)` per coefficient, about 6, was tried: it called
+//! 20 % of the held-out 20-31 % cracks healthy, whose evidence is shrunk
+//! by the noise level the path mismatch inflates.)
 //!
 //! # Posterior
-//! The prior is 1/3 on each fault type and, within crack and spall, uniform
+//! The fault types' probabilities weigh the candidates at the records'
+//! noise level `s^2` (what the measurement's noise allows; a model error
+//! in the shape of a fault's signature is no evidence that the pair is
+//! healthy: a healthy recording has no sidebands, and its best fit leaves
+//! only the noise), the severity's posterior at `sigma^2` (widened by the
+//! model error). The prior is 1/3 on each fault type and, within crack and spall, uniform
 //! over the severity grid: the library's severities with
 //! `interpolation_steps - 1` points between each two (and between healthy,
 //! severity 0, and the first), the signature there the linear interpolation
@@ -117,8 +126,13 @@ pub struct CandidateFit {
     pub fault: FaultType,
     /// Severity (field units).
     pub severity: f64,
-    /// Log marginal likelihood (up to a constant common to all).
+    /// Log marginal likelihood (up to a constant common to all) at the
+    /// noise level `sigma^2` (the records' scatter or the best fit's
+    /// residual, the larger): the severity's posterior.
     pub log_likelihood: f64,
+    /// The same at the records' scatter `s^2`: the fault types'
+    /// probabilities.
+    pub log_likelihood_noise: f64,
     /// Residual sum of squares at the best angle \[(m/s^2)^2\].
     pub rss: f64,
     /// The best angle `phi` \[rad\].
@@ -430,38 +444,43 @@ pub fn estimate(
     let rss_min = fits.iter().map(|f| f.2.rss).fold(f64::INFINITY, f64::min);
     let dof = (k_bins.saturating_sub(harmonics * (settings.gain_degree + 1) + 1)).max(1) as f64;
     let sigma2 = measured.noise_variance.max(rss_min / dof).max(f64::MIN_POSITIVE);
-    // Schwarz's criterion for the gain polynomial's terms beyond the
-    // constant, which only a signature with sidebands can use: ln(n) per
-    // complex parameter (two real ones, n = 2 K real data).
-    let gain_penalty = (harmonics * settings.gain_degree) as f64 * ((2 * k_bins) as f64).ln();
-    let mut out_fits = Vec::with_capacity(fits.len());
-    for (f, sev, fit) in &fits {
-        let g2 = fit.curvature;
-        let mut ll = -fit.rss / sigma2;
-        if *f != FaultType::Healthy {
-            if g2 > 0.0 {
+    // Akaike's penalty for the gain polynomial's terms beyond the constant,
+    // which only a signature with sidebands can use: 1 per real parameter,
+    // 2 per complex coefficient.
+    let gain_penalty = 2.0 * (harmonics * settings.gain_degree) as f64;
+    let sigma2_noise = measured.noise_variance.max(f64::MIN_POSITIVE);
+    let log_l = |f: FaultType, fit: &Fit, s2: f64| -> f64 {
+        let mut ll = -fit.rss / s2;
+        if f != FaultType::Healthy {
+            if fit.curvature > 0.0 {
                 // Laplace over phi with a uniform prior, capped at the maximum.
-                ll += (0.5 * (TAU * sigma2 / g2).ln() - TAU.ln()).min(0.0);
+                ll += (0.5 * (TAU * s2 / fit.curvature).ln() - TAU.ln()).min(0.0);
             }
             ll -= gain_penalty;
         }
+        ll
+    };
+    let mut out_fits = Vec::with_capacity(fits.len());
+    for (f, sev, fit) in &fits {
         out_fits.push(CandidateFit {
             fault: *f,
             severity: *sev,
-            log_likelihood: ll,
+            log_likelihood: log_l(*f, fit, sigma2),
+            log_likelihood_noise: log_l(*f, fit, sigma2_noise),
             rss: fit.rss,
             phase_rad: fit.phase,
         });
     }
-    let lmax = out_fits
-        .iter()
-        .map(|c| c.log_likelihood)
-        .fold(f64::NEG_INFINITY, f64::max);
+    let max_of = |g: &dyn Fn(&CandidateFit) -> f64| {
+        out_fits.iter().map(g).fold(f64::NEG_INFINITY, f64::max)
+    };
+    let lmax = max_of(&|c| c.log_likelihood);
+    let lmax_noise = max_of(&|c| c.log_likelihood_noise);
     let mean_l = |f: FaultType| {
         let v: Vec<f64> = out_fits
             .iter()
             .filter(|c| c.fault == f)
-            .map(|c| (c.log_likelihood - lmax).exp())
+            .map(|c| (c.log_likelihood_noise - lmax_noise).exp())
             .collect();
         v.iter().sum::<f64>() / v.len() as f64
     };
