@@ -56,7 +56,10 @@
 //! by the noise level the path mismatch inflates.)
 //!
 //! # Posterior
-//! The fault types' probabilities weigh the candidates at the records'
+//! The fault types' probabilities weigh the candidates fitted with a
+//! gain polynomial of `detection_gain_degree` (default 0: one gain and
+//! phase per mesh harmonic, no penalty; the higher degree's penalty hid
+//! the weakest held-out cracks) at the records'
 //! noise level `s^2` (what the measurement's noise allows; a model error
 //! in the shape of a fault's signature is no evidence that the pair is
 //! healthy: a healthy recording has no sidebands, and its best fit leaves
@@ -90,18 +93,21 @@ pub struct EstimateSettings {
     /// Grid points per library step of severity (module documentation).
     pub interpolation_steps: usize,
     /// Degree of the gain polynomial in the sideband number within each
-    /// band (0: one gain and phase per mesh harmonic).
+    /// band for the severity (0: one gain and phase per mesh harmonic).
     pub gain_degree: usize,
+    /// The same for the fault types' probabilities.
+    pub detection_gain_degree: usize,
 }
 
 impl Default for EstimateSettings {
     /// 8 mesh harmonics, 5 grid points per library step, a quadratic gain
-    /// in each band.
+    /// in each band for the severity, a constant one for the types.
     fn default() -> Self {
         EstimateSettings {
             max_mesh_harmonics: 8,
             interpolation_steps: 5,
             gain_degree: 2,
+            detection_gain_degree: 0,
         }
     }
 }
@@ -130,8 +136,8 @@ pub struct CandidateFit {
     /// noise level `sigma^2` (the records' scatter or the best fit's
     /// residual, the larger): the severity's posterior.
     pub log_likelihood: f64,
-    /// The same at the records' scatter `s^2`: the fault types'
-    /// probabilities.
+    /// The same at the records' scatter `s^2` with the gain polynomial of
+    /// `detection_gain_degree`: the fault types' probabilities.
     pub log_likelihood_noise: f64,
     /// Residual sum of squares at the best angle \[(m/s^2)^2\].
     pub rss: f64,
@@ -433,12 +439,21 @@ pub fn estimate(
             prev = cur;
         }
     }
-    let fits: Vec<(FaultType, f64, Fit)> = {
+    let (deg, deg_detect) = (settings.gain_degree, settings.detection_gain_degree);
+    let (fits, detect): (Vec<(FaultType, f64, Fit)>, Vec<Fit>) = {
         use rayon::prelude::*;
         cands
             .into_par_iter()
-            .map(|(f, sev, s)| (f, sev, fit_template(x, s, &bands, z, settings.gain_degree)))
-            .collect()
+            .map(|(f, sev, s)| {
+                let d = (deg_detect != deg).then(|| fit_template(x, s.clone(), &bands, z, deg_detect));
+                let fit = fit_template(x, s, &bands, z, deg);
+                let d = d.unwrap_or_else(|| Fit {
+                    fitted: Vec::new(),
+                    ..fit
+                });
+                ((f, sev, fit), d)
+            })
+            .unzip()
     };
     let k_bins = bands.len() * (2 * w + 1);
     let rss_min = fits.iter().map(|f| f.2.rss).fold(f64::INFINITY, f64::min);
@@ -447,26 +462,26 @@ pub fn estimate(
     // Akaike's penalty for the gain polynomial's terms beyond the constant,
     // which only a signature with sidebands can use: 1 per real parameter,
     // 2 per complex coefficient.
-    let gain_penalty = 2.0 * (harmonics * settings.gain_degree) as f64;
+    let penalty = |degree: usize| 2.0 * (harmonics * degree) as f64;
     let sigma2_noise = measured.noise_variance.max(f64::MIN_POSITIVE);
-    let log_l = |f: FaultType, fit: &Fit, s2: f64| -> f64 {
+    let log_l = |f: FaultType, fit: &Fit, s2: f64, degree: usize| -> f64 {
         let mut ll = -fit.rss / s2;
         if f != FaultType::Healthy {
             if fit.curvature > 0.0 {
                 // Laplace over phi with a uniform prior, capped at the maximum.
                 ll += (0.5 * (TAU * s2 / fit.curvature).ln() - TAU.ln()).min(0.0);
             }
-            ll -= gain_penalty;
+            ll -= penalty(degree);
         }
         ll
     };
     let mut out_fits = Vec::with_capacity(fits.len());
-    for (f, sev, fit) in &fits {
+    for ((f, sev, fit), dfit) in fits.iter().zip(&detect) {
         out_fits.push(CandidateFit {
             fault: *f,
             severity: *sev,
-            log_likelihood: log_l(*f, fit, sigma2),
-            log_likelihood_noise: log_l(*f, fit, sigma2_noise),
+            log_likelihood: log_l(*f, fit, sigma2, deg),
+            log_likelihood_noise: log_l(*f, dfit, sigma2_noise, deg_detect),
             rss: fit.rss,
             phase_rad: fit.phase,
         });
@@ -615,6 +630,40 @@ mod tests {
             .map(|i| rss_at(TAU * i as f64 / 20_000.0))
             .fold(f64::INFINITY, f64::min);
         assert!(fit.rss <= scan + 1e-9 * scan, "{} {scan}", fit.rss);
+    }
+
+    #[test]
+    fn the_gain_polynomial_fit_satisfies_the_normal_equations() {
+        // Degree 2: the residual X - X^ is orthogonal to every basis
+        // function S_k u^q e^{-i k phi} of each band (the least-squares
+        // optimality condition), and its energy is the RSS the
+        // trigonometric polynomial gave.
+        let (z, w, n) = (9, 4, 60);
+        let s: Vec<Complex64> = (0..n)
+            .map(|k| Complex64::new((k as f64 * 0.31).sin() + 0.2, (k as f64 * 0.17).cos()))
+            .collect();
+        let x: Vec<Complex64> = (0..n)
+            .map(|k| Complex64::new((k as f64 * 1.1).cos(), (k as f64 * 0.5).sin()))
+            .collect();
+        let bands = vec![(z - w, z + w), (2 * z - w, 2 * z + w), (3 * z - w, 3 * z + w)];
+        let fit = fit_template(&x, s.clone(), &bands, z, 2);
+        let mut rss = 0.0;
+        for &(lo, hi) in &bands {
+            for q in 0..3 {
+                let dot: Complex64 = (lo..=hi)
+                    .map(|k| {
+                        let u = (k as f64 - (lo + w) as f64) / w as f64;
+                        let b = s[k] * u.powi(q) * Complex64::from_polar(1.0, -(k as f64) * fit.phase);
+                        b.conj() * (x[k] - fit.fitted[k])
+                    })
+                    .sum();
+                assert!(dot.norm() < 1e-9, "band {lo}: q = {q}: {dot}");
+            }
+            rss += (lo..=hi).map(|k| (x[k] - fit.fitted[k]).norm_sqr()).sum::<f64>();
+        }
+        assert!((rss - fit.rss).abs() < 1e-9 * rss, "{rss} {}", fit.rss);
+        // More freedom never fits worse.
+        assert!(fit.rss <= fit_template(&x, s, &bands, z, 0).rss + 1e-12);
     }
 
     #[test]
