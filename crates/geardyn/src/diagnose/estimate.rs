@@ -56,10 +56,12 @@
 //! by the noise level the path mismatch inflates.)
 //!
 //! # Posterior
-//! The fault types' probabilities weigh the candidates fitted with a
+//! The probability of a fault weighs the candidates fitted with a
 //! gain polynomial of `detection_gain_degree` (default 0: one gain and
 //! phase per mesh harmonic, no penalty; the higher degree's penalty hid
-//! the weakest held-out cracks) at the records'
+//! the weakest held-out cracks), its split between crack and spall the
+//! candidates fitted with `gain_degree` (the fuller path model tells the
+//! two apart), both at the records'
 //! noise level `s^2` (what the measurement's noise allows; a model error
 //! in the shape of a fault's signature is no evidence that the pair is
 //! healthy: a healthy recording has no sidebands, and its best fit leaves
@@ -504,11 +506,28 @@ pub fn estimate(
         mean_l(FaultType::Crack),
         mean_l(FaultType::Spall),
     );
+    // Crack against spall from the severity's fits (the fuller path model
+    // tells the two faults apart; the per-harmonic gain alone called 3 of
+    // 20 held-out spalls cracks), at the records' noise.
+    let split = |f: FaultType| {
+        let v: Vec<f64> = fits
+            .iter()
+            .filter(|c| c.0 == f)
+            .map(|c| log_l(f, &c.2, sigma2_noise, deg))
+            .collect();
+        v
+    };
+    let (lc, ls) = (split(FaultType::Crack), split(FaultType::Spall));
+    let m = lc.iter().chain(&ls).copied().fold(f64::NEG_INFINITY, f64::max);
+    let mean_exp = |v: &[f64]| v.iter().map(|l| (l - m).exp()).sum::<f64>() / v.len() as f64;
+    let (wc, ws) = (mean_exp(&lc), mean_exp(&ls));
     let tot = ph + pc + ps;
+    let faulty = (pc + ps) / tot;
+    let crack_share = if wc + ws > 0.0 { wc / (wc + ws) } else { 0.5 };
     let probabilities = Probabilities {
         healthy: ph / tot,
-        crack: pc / tot,
-        spall: ps / tot,
+        crack: faulty * crack_share,
+        spall: faulty * (1.0 - crack_share),
     };
     let fault_type = FaultType::ALL
         .into_iter()
