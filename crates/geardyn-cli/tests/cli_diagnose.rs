@@ -14,7 +14,15 @@ fn geardyn() -> Command {
 
 fn synth(out: &Path, extra: &[&str]) {
     geardyn()
-        .args(["synth", "--fs", "20000", "--duration", "2", "--out", out.to_str().unwrap()])
+        .args([
+            "synth",
+            "--fs",
+            "20000",
+            "--duration",
+            "2",
+            "--out",
+            out.to_str().unwrap(),
+        ])
         .args(extra)
         .assert()
         .success();
@@ -43,7 +51,21 @@ fn diagnose(signal: &Path, cache: &Path, out: &Path, extra: &[&str]) -> assert_c
 fn synth_files_agree_and_diagnose_finds_the_crack_from_each() {
     let dir = tempfile::tempdir().unwrap();
     let rec = dir.path().join("rec");
-    synth(&rec, &["--crack-pct", "40", "--tooth", "11", "--speed-drift-pct", "2", "--housing", "heldout", "--seed", "3"]);
+    synth(
+        &rec,
+        &[
+            "--crack-pct",
+            "40",
+            "--tooth",
+            "11",
+            "--speed-drift-pct",
+            "2",
+            "--housing",
+            "heldout",
+            "--seed",
+            "3",
+        ],
+    );
     let meta = json(rec.join("recording.json"));
     assert_eq!(meta["sample_rate_hz"], 20000.0);
     assert_eq!(meta["samples"], 40000);
@@ -58,26 +80,54 @@ fn synth_files_agree_and_diagnose_finds_the_crack_from_each() {
     for sig in [&s, &c, &n] {
         assert!((sig.sample_rate_hz.unwrap() - 20000.0).abs() < 1e-6);
     }
-    let (a_wav, a_npy) = (s.channel("acceleration_m_per_s2").unwrap(), n.channel("acceleration_m_per_s2").unwrap());
+    let (a_wav, a_npy) = (
+        s.channel("acceleration_m_per_s2").unwrap(),
+        n.channel("acceleration_m_per_s2").unwrap(),
+    );
     let scale = a_npy.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     for (x, y) in a_wav.iter().zip(a_npy) {
-        assert!((x - y).abs() <= 1e-6 * scale, "float32 WAV against float64 NPY");
+        assert!(
+            (x - y).abs() <= 1e-6 * scale,
+            "float32 WAV against float64 NPY"
+        );
     }
     assert_eq!(c.channel("tacho_v").unwrap(), n.channel("tacho_v").unwrap());
 
     let cache = dir.path().join("cache");
     let mut answers = Vec::new();
-    for (i, f) in ["recording.wav", "recording.csv", "recording.npy"].iter().enumerate() {
+    for (i, f) in ["recording.wav", "recording.csv", "recording.npy"]
+        .iter()
+        .enumerate()
+    {
         let out = dir.path().join(format!("d{i}"));
         diagnose(&rec.join(f), &cache, &out, &["--tacho", "tacho_v"]).success();
         let sm = json(out.join("summary.json"));
-        for k in ["fault_type", "probabilities", "severity", "speed_rpm", "revolutions", "library", "evidence"] {
+        for k in [
+            "fault_type",
+            "probabilities",
+            "severity",
+            "speed_rpm",
+            "revolutions",
+            "library",
+            "evidence",
+        ] {
             assert!(!sm[k].is_null(), "{k}");
         }
-        for k in ["index.html", "evidence.png", "evidence.svg", "tsa.csv", "fits.csv", "indicators.json"] {
+        for k in [
+            "index.html",
+            "evidence.png",
+            "evidence.svg",
+            "tsa.csv",
+            "fits.csv",
+            "indicators.json",
+        ] {
             assert!(out.join(k).exists(), "{k}");
         }
-        assert_eq!(sm["library"]["hit"], i > 0, "the first run builds, the others read the cache");
+        assert_eq!(
+            sm["library"]["hit"],
+            i > 0,
+            "the first run builds, the others read the cache"
+        );
         answers.push(sm);
     }
     for sm in &answers {
@@ -100,7 +150,10 @@ fn a_healthy_recording_is_healthy_and_a_speed_without_tacho_works() {
     let rec = dir.path().join("rec");
     synth(&rec, &["--speed-fluctuation-pct", "0", "--seed", "5"]);
     let cache = dir.path().join("cache");
-    for (i, extra) in [vec!["--tacho", "tacho_v"], vec!["--speed", "2990"]].iter().enumerate() {
+    for (i, extra) in [vec!["--tacho", "tacho_v"], vec!["--speed", "2990"]]
+        .iter()
+        .enumerate()
+    {
         let out = dir.path().join(format!("d{i}"));
         diagnose(&rec.join("recording.wav"), &cache, &out, extra).success();
         let sm = json(out.join("summary.json"));
@@ -123,7 +176,12 @@ fn refused(signal: &Path, extra: &[&str], needle: &str) {
 
 /// `recording.csv` rewritten by `edit(row, cells)`, without its time column
 /// when `drop_time`.
-fn edited_csv(rec: &Path, name: &str, drop_time: bool, edit: impl Fn(usize, &mut Vec<String>)) -> PathBuf {
+fn edited_csv(
+    rec: &Path,
+    name: &str,
+    drop_time: bool,
+    edit: impl Fn(usize, &mut Vec<String>),
+) -> PathBuf {
     let text = std::fs::read_to_string(rec.join("recording.csv")).unwrap();
     let mut out = String::new();
     for (i, line) in text.lines().enumerate() {
@@ -150,18 +208,38 @@ fn bad_recordings_are_refused_by_name() {
     let wav = rec.join("recording.wav");
     // Wrong sample rate: against the file's header, and for a given speed
     // (no mesh line where the speed puts it; below the mesh frequency).
-    refused(&wav, &["--tacho", "tacho_v", "--fs", "25000"], "wrong sample rate");
+    refused(
+        &wav,
+        &["--tacho", "tacho_v", "--fs", "25000"],
+        "wrong sample rate",
+    );
     let bare = edited_csv(&rec, "bare.csv", true, |_, _| {});
     refused(&bare, &["--speed", "3000", "--fs", "16000"], "no mesh line");
-    refused(&bare, &["--speed", "3000", "--fs", "3000"], "sample_rate_hz");
+    refused(
+        &bare,
+        &["--speed", "3000", "--fs", "3000"],
+        "sample_rate_hz",
+    );
     refused(&bare, &["--speed", "3000"], "give --fs");
     // Too few revolutions: 0.3 s at 3000 rpm is 15.
     let short = dir.path().join("short");
     geardyn()
-        .args(["synth", "--fs", "20000", "--duration", "0.3", "--out", short.to_str().unwrap()])
+        .args([
+            "synth",
+            "--fs",
+            "20000",
+            "--duration",
+            "0.3",
+            "--out",
+            short.to_str().unwrap(),
+        ])
         .assert()
         .success();
-    refused(&short.join("recording.wav"), &["--tacho", "tacho_v"], "too few revolutions");
+    refused(
+        &short.join("recording.wav"),
+        &["--tacho", "tacho_v"],
+        "too few revolutions",
+    );
     // A tacho with missing pulses: the 40th pulse (at t = 0.78 s) blanked.
     let missing = edited_csv(&rec, "missing.csv", false, |i, c| {
         if (15_500..15_800).contains(&i) {
@@ -179,5 +257,9 @@ fn bad_recordings_are_refused_by_name() {
     let all_nan = edited_csv(&rec, "allnan.csv", false, |_, c| c[1] = "nan".into());
     refused(&all_nan, &["--tacho", "tacho_v"], "must be finite");
     // A channel that is not there.
-    refused(&wav, &["--tacho", "tacho_v", "--channel", "mic"], "--channel");
+    refused(
+        &wav,
+        &["--tacho", "tacho_v", "--channel", "mic"],
+        "--channel",
+    );
 }

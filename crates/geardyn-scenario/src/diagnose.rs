@@ -23,17 +23,21 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use geardyn::diagnose::{
-    angle_from_pulses, estimate, pulse_times, refine_speed, Estimate, EstimateSettings,
-    FaultType, MeasuredOrders, Signature, SignatureLibrary, MIN_REVOLUTIONS,
+    angle_from_pulses, estimate, pulse_times, refine_speed, Estimate, EstimateSettings, FaultType,
+    MeasuredOrders, Signature, SignatureLibrary, MIN_REVOLUTIONS,
 };
 use geardyn::faults::{Fault, FaultGrowth};
 use geardyn::geometry::GearPair;
 use geardyn::indicators::{RevolutionRecords, ShaftPosition, SignalDecomposition, TsaConfig};
-use geardyn::sensor::{revolution_from_orders, synthesize, ForceOrders, HousingPath, Recording, RecordingSettings};
+use geardyn::sensor::{
+    revolution_from_orders, synthesize, ForceOrders, HousingPath, Recording, RecordingSettings,
+};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::run::{mesh_stiffness, signal_indicators, simulate_with, SignalIndicators, StarReference};
+use crate::run::{
+    mesh_stiffness, signal_indicators, simulate_with, SignalIndicators, StarReference,
+};
 use crate::scenario::{Scenario, ScenarioError};
 
 /// Version of the library's contents; a change of the simulation or the
@@ -88,11 +92,20 @@ fn library_scenario(scenario: &Scenario) -> Scenario {
 
 /// The fault `fault` of `severity` (% or mm) of the library's family on
 /// pinion tooth `tooth`.
-pub fn library_fault(pair: &GearPair, fault: FaultType, severity: f64, tooth: u32) -> Result<Vec<Fault>> {
+pub fn library_fault(
+    pair: &GearPair,
+    fault: FaultType,
+    severity: f64,
+    tooth: u32,
+) -> Result<Vec<Fault>> {
     let (growth, si, field) = match fault {
         FaultType::Healthy => return Ok(Vec::new()),
         FaultType::Crack => (FaultGrowth::paper_crack(), severity, "crack_pct"),
-        FaultType::Spall => (FaultGrowth::paper_spall(pair), severity * 1e-3, "spall_length_mm"),
+        FaultType::Spall => (
+            FaultGrowth::paper_spall(pair),
+            severity * 1e-3,
+            "spall_length_mm",
+        ),
     };
     let mut f = growth.fault(pair, si, field)?;
     if tooth >= pair.pinion.teeth {
@@ -117,7 +130,11 @@ pub fn force_orders(scenario: &Scenario, faults: &[Fault], speed_rpm: f64) -> Re
 }
 
 /// Builds the library at `speed_rpm` (computed in parallel).
-pub fn build_library(scenario: &Scenario, speed_rpm: f64, grid: &LibraryGrid) -> Result<SignatureLibrary> {
+pub fn build_library(
+    scenario: &Scenario,
+    speed_rpm: f64,
+    grid: &LibraryGrid,
+) -> Result<SignatureLibrary> {
     let s = library_scenario(scenario);
     let pair = s.gear_pair()?;
     let mut cases = vec![(FaultType::Healthy, 0.0)];
@@ -129,7 +146,11 @@ pub fn build_library(scenario: &Scenario, speed_rpm: f64, grid: &LibraryGrid) ->
             let faults = library_fault(&pair, fault, severity, 0)?;
             let forces = force_orders(&s, &faults, speed_rpm)
                 .with_context(|| format!("library signature {} {severity}", fault.name()))?;
-            Ok(Signature { fault, severity, forces })
+            Ok(Signature {
+                fault,
+                severity,
+                forces,
+            })
         })
         .collect::<Result<Vec<_>>>()?;
     let lib = SignatureLibrary {
@@ -217,7 +238,10 @@ pub fn cached_library(
         let file = CacheFile { key, library };
         let bytes = serde_json::to_vec(&file)?;
         if let Err(e) = crate::write_atomic(p, &bytes) {
-            eprintln!("warning: the signature library could not be cached at {}: {e:#}", p.display());
+            eprintln!(
+                "warning: the signature library could not be cached at {}: {e:#}",
+                p.display()
+            );
         }
         return Ok((
             file.library,
@@ -255,7 +279,8 @@ pub struct Truth {
 
 /// The truth of `faults` on `pair`.
 pub fn truth(pair: &GearPair, faults: &[Fault]) -> Truth {
-    let describe = |f: &Fault| match f {
+    let describe = |f: &Fault| {
+        match f {
         Fault::Crack(c) => format!(
             "crack on {:?} tooth {}: {:.2} % ({:?})",
             c.gear,
@@ -272,6 +297,7 @@ pub fn truth(pair: &GearPair, faults: &[Fault]) -> Truth {
             s.depth * 1e3,
             s.start * 1e3
         ),
+    }
     };
     let (fault_type, severity) = match faults.first() {
         None => (FaultType::Healthy, 0.0),
@@ -402,15 +428,27 @@ pub fn diagnose(
                 .into());
             }
             if pulses_per_revolution == 0 {
-                return Err(ScenarioError("invalid tacho_pulses_per_revolution = 0: must be at least 1".into()).into());
+                return Err(ScenarioError(
+                    "invalid tacho_pulses_per_revolution = 0: must be at least 1".into(),
+                )
+                .into());
             }
             let pulses = pulse_times(tacho, sample_rate_hz)?;
             let a = angle_from_pulses(&pulses, pulses_per_revolution, n, sample_rate_hz)?;
-            (a.first_sample, a.angle, a.mean_speed_rpm, a.speed_range_rpm, "tacho")
+            (
+                a.first_sample,
+                a.angle,
+                a.mean_speed_rpm,
+                a.speed_range_rpm,
+                "tacho",
+            )
         }
         SpeedSource::Speed(rpm) => {
             if !(rpm.is_finite() && rpm > 0.0) {
-                return Err(ScenarioError(format!("invalid speed {rpm} rpm: must be a positive number")).into());
+                return Err(ScenarioError(format!(
+                    "invalid speed {rpm} rpm: must be a positive number"
+                ))
+                .into());
             }
             let r = refine_speed(signal, sample_rate_hz, rpm, z)?;
             let w = std::f64::consts::TAU * r / 60.0;
@@ -455,7 +493,8 @@ pub fn diagnose(
         &scenario.indicators,
         StarReference::default(),
     )?;
-    let residual = SignalDecomposition::new(&indicators.tsa, &scenario.indicators.mesh(z))?.residual;
+    let residual =
+        SignalDecomposition::new(&indicators.tsa, &scenario.indicators.mesh(z))?.residual;
     let seconds_tracking = start.elapsed().as_secs_f64();
     let lib_speed = library_speed(speed);
     let (library, cache) = cached_library(scenario, lib_speed, grid, cache_dir)?;

@@ -139,7 +139,11 @@ pub fn severity_range(grid: &LibraryGrid, f: FaultType) -> f64 {
 }
 
 /// Runs the evaluation (trials in parallel; the library from `cache_dir`).
-pub fn run(scenario: &Scenario, settings: &HeldOutSettings, cache_dir: Option<&Path>) -> Result<(Vec<Trial>, Vec<Row>)> {
+pub fn run(
+    scenario: &Scenario,
+    settings: &HeldOutSettings,
+    cache_dir: Option<&Path>,
+) -> Result<(Vec<Trial>, Vec<Row>)> {
     let grid = LibraryGrid::default();
     let pair = scenario.gear_pair()?;
     let z = pair.pinion.teeth;
@@ -150,8 +154,12 @@ pub fn run(scenario: &Scenario, settings: &HeldOutSettings, cache_dir: Option<&P
             let u = ((i as f64 + 1.0) * golden + settings.seed as f64 * 0.1).fract();
             let sev = match f {
                 FaultType::Healthy => 0.0,
-                FaultType::Crack => settings.smallest.0 + u * (severity_range(&grid, f) - 5.0 - settings.smallest.0),
-                FaultType::Spall => settings.smallest.1 + u * (severity_range(&grid, f) - 5.0 - settings.smallest.1),
+                FaultType::Crack => {
+                    settings.smallest.0 + u * (severity_range(&grid, f) - 5.0 - settings.smallest.0)
+                }
+                FaultType::Spall => {
+                    settings.smallest.1 + u * (severity_range(&grid, f) - 5.0 - settings.smallest.1)
+                }
             };
             // Any tooth but the library's tooth 0.
             truths.push((f, sev, 1 + ((i * 7 + 3) as u32) % (z - 1), i));
@@ -221,19 +229,28 @@ pub fn run(scenario: &Scenario, settings: &HeldOutSettings, cache_dir: Option<&P
     let mut rows = Vec::new();
     for &snr in &settings.snr_db {
         for f in FaultType::ALL {
-            let t: Vec<&Trial> = trials.iter().filter(|t| t.snr_db == snr && t.truth == f).collect();
+            let t: Vec<&Trial> = trials
+                .iter()
+                .filter(|t| t.snr_db == snr && t.truth == f)
+                .collect();
             let n = t.len().max(1) as f64;
             let range = severity_range(&grid, f);
             let errs: Vec<f64> = if f == FaultType::Healthy {
                 vec![0.0]
             } else {
-                t.iter().map(|t| (t.severity_estimate - t.severity).abs() / range).collect()
+                t.iter()
+                    .map(|t| (t.severity_estimate - t.severity).abs() / range)
+                    .collect()
             };
             rows.push(Row {
                 snr_db: snr,
                 truth: f,
                 trials: t.len(),
-                detected: t.iter().filter(|t| t.fault_type != FaultType::Healthy).count() as f64 / n,
+                detected: t
+                    .iter()
+                    .filter(|t| t.fault_type != FaultType::Healthy)
+                    .count() as f64
+                    / n,
                 correct_type: t.iter().filter(|t| t.fault_type == f).count() as f64 / n,
                 mean_severity_error: errs.iter().sum::<f64>() / errs.len() as f64,
                 max_severity_error: errs.iter().copied().fold(0.0, f64::max),

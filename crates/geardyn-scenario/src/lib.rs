@@ -21,8 +21,8 @@
 
 pub mod diagnose;
 pub mod faults;
-pub mod heldout;
 mod field;
+pub mod heldout;
 pub mod limits;
 pub mod readings;
 pub mod recording;

@@ -84,12 +84,17 @@ pub fn wav_f32(sample_rate_hz: u32, channels: &[&[f64]]) -> Vec<u8> {
 
 /// Decodes a WAV file's bytes: the sample rate and the channels.
 pub fn parse_wav(bytes: &[u8], origin: &str) -> Result<(f64, Vec<Vec<f64>>)> {
-    let bad = |what: &str| err(format!("{origin}: not a WAV file this reader handles: {what}"));
+    let bad = |what: &str| {
+        err(format!(
+            "{origin}: not a WAV file this reader handles: {what}"
+        ))
+    };
     if bytes.len() < 12 || &bytes[0..4] != b"RIFF" || &bytes[8..12] != b"WAVE" {
         return Err(bad("no RIFF/WAVE header"));
     }
     let u16_at = |i: usize| u16::from_le_bytes([bytes[i], bytes[i + 1]]);
-    let u32_at = |i: usize| u32::from_le_bytes([bytes[i], bytes[i + 1], bytes[i + 2], bytes[i + 3]]);
+    let u32_at =
+        |i: usize| u32::from_le_bytes([bytes[i], bytes[i + 1], bytes[i + 2], bytes[i + 3]]);
     let mut pos = 12;
     let mut fmt: Option<(u16, u16, u32, u16)> = None;
     while pos + 8 <= bytes.len() {
@@ -105,7 +110,12 @@ pub fn parse_wav(bytes: &[u8], origin: &str) -> Result<(f64, Vec<Vec<f64>>)> {
             if format == 0xFFFE && len >= 40 {
                 format = u16_at(body + 24);
             }
-            fmt = Some((format, u16_at(body + 2), u32_at(body + 4), u16_at(body + 14)));
+            fmt = Some((
+                format,
+                u16_at(body + 2),
+                u32_at(body + 4),
+                u16_at(body + 14),
+            ));
         } else if id == b"data" {
             let (format, nch, rate, bits) = fmt.ok_or_else(|| bad("data before fmt"))?;
             if nch == 0 {
@@ -144,7 +154,11 @@ pub fn parse_wav(bytes: &[u8], origin: &str) -> Result<(f64, Vec<Vec<f64>>)> {
 }
 
 fn parse_npy(bytes: &[u8], origin: &str) -> Result<Vec<Vec<f64>>> {
-    let bad = |what: &str| err(format!("{origin}: not an NPY array this reader handles: {what}"));
+    let bad = |what: &str| {
+        err(format!(
+            "{origin}: not an NPY array this reader handles: {what}"
+        ))
+    };
     if bytes.len() < 10 || &bytes[0..6] != b"\x93NUMPY" {
         return Err(bad("no NPY magic"));
     }
@@ -156,14 +170,20 @@ fn parse_npy(bytes: &[u8], origin: &str) -> Result<Vec<Vec<f64>>> {
         ),
         _ => return Err(bad("a short header")),
     };
-    let header = std::str::from_utf8(bytes.get(hstart..hstart + hlen).ok_or_else(|| bad("a short header"))?)
-        .map_err(|_| bad("a header that is not text"))?;
+    let header = std::str::from_utf8(
+        bytes
+            .get(hstart..hstart + hlen)
+            .ok_or_else(|| bad("a short header"))?,
+    )
+    .map_err(|_| bad("a header that is not text"))?;
     let width = if header.contains("'<f8'") {
         8
     } else if header.contains("'<f4'") {
         4
     } else {
-        return Err(bad(&format!("dtype in {header:?} (little-endian float64 or float32 are read)")));
+        return Err(bad(&format!(
+            "dtype in {header:?} (little-endian float64 or float32 are read)"
+        )));
     };
     if header.contains("'fortran_order': True") {
         return Err(bad("Fortran order (C order is read)"));
@@ -178,7 +198,10 @@ fn parse_npy(bytes: &[u8], origin: &str) -> Result<Vec<Vec<f64>>> {
         .split(',')
         .map(str::trim)
         .filter(|s| !s.is_empty())
-        .map(|s| s.parse::<usize>().map_err(|_| bad("a shape that is not integers")))
+        .map(|s| {
+            s.parse::<usize>()
+                .map_err(|_| bad("a shape that is not integers"))
+        })
         .collect::<Result<_>>()?;
     let (rows, cols) = match dims.as_slice() {
         [n] => (*n, 1),
@@ -226,9 +249,10 @@ fn parse_csv(text: &str, origin: &str) -> Result<(Vec<String>, Vec<Vec<f64>>)> {
         for (c, cell) in cols.iter_mut().zip(cells) {
             let t = cell.trim();
             // "nan" parses to NaN: the signal check names it later.
-            c.push(t.parse::<f64>().map_err(|_| {
-                err(format!("{origin}: line {line}: {t:?} is not a number"))
-            })?);
+            c.push(
+                t.parse::<f64>()
+                    .map_err(|_| err(format!("{origin}: line {line}: {t:?} is not a number")))?,
+            );
         }
         Ok(())
     };
@@ -251,9 +275,10 @@ pub fn read_signals(path: &Path) -> Result<Signals> {
     let bytes = std::fs::read(path).map_err(|e| err(format!("cannot read {origin}: {e}")))?;
     let sidecar = path.with_extension("json");
     let side: Option<Value> = match std::fs::read_to_string(&sidecar) {
-        Ok(t) => Some(serde_json::from_str(&t).with_context(|| {
-            format!("{}: not valid JSON", sidecar.display())
-        })?),
+        Ok(t) => Some(
+            serde_json::from_str(&t)
+                .with_context(|| format!("{}: not valid JSON", sidecar.display()))?,
+        ),
         Err(_) => None,
     };
     let side_rate = side.as_ref().and_then(|s| s["sample_rate_hz"].as_f64());
@@ -309,7 +334,8 @@ pub fn read_signals(path: &Path) -> Result<Signals> {
             }
         }
         "csv" => {
-            let text = String::from_utf8(bytes).map_err(|_| err(format!("{origin}: not UTF-8 text")))?;
+            let text =
+                String::from_utf8(bytes).map_err(|_| err(format!("{origin}: not UTF-8 text")))?;
             let (names, cols) = parse_csv(&text, &origin)?;
             Signals {
                 sample_rate_hz: side_rate,
@@ -360,7 +386,9 @@ mod tests {
     #[test]
     fn wav_round_trips_and_integer_pcm_reads() {
         let a: Vec<f64> = (0..100).map(|i| (i as f64 * 0.1).sin()).collect();
-        let b: Vec<f64> = (0..100).map(|i| if i % 10 < 3 { 5.0 } else { 0.0 }).collect();
+        let b: Vec<f64> = (0..100)
+            .map(|i| if i % 10 < 3 { 5.0 } else { 0.0 })
+            .collect();
         let bytes = wav_f32(48_000, &[&a, &b]);
         let (rate, ch) = parse_wav(&bytes, "t").unwrap();
         assert_eq!(rate, 48_000.0);

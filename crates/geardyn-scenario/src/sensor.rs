@@ -116,6 +116,9 @@ mod tests {
         assert_eq!(housing_path(&Scenario::builtin()), HousingPath::default());
         let bad = text.replace("damping_ratio = 0.05", "damping_ratio = 1.5");
         let e = Scenario::parse(&bad, "t").unwrap_err().0;
-        assert!(e.contains("sensor.modes[0].damping_ratio") && e.contains("1.5"), "{e}");
+        assert!(
+            e.contains("sensor.modes[0].damping_ratio") && e.contains("1.5"),
+            "{e}"
+        );
     }
 }

@@ -34,7 +34,10 @@ fn heldout_recordings_at_20_db_meet_the_detection_false_alarm_and_severity_crite
     }
     // Held out: every fault is off the library's grid and off tooth 0.
     for t in trials.iter().filter(|t| t.truth != FaultType::Healthy) {
-        assert!(t.tooth != 0 && (t.severity / 5.0).fract().abs() > 1e-6, "{t:?}");
+        assert!(
+            t.tooth != 0 && (t.severity / 5.0).fract().abs() > 1e-6,
+            "{t:?}"
+        );
     }
     std::fs::remove_dir_all(dir).ok();
 }

@@ -60,7 +60,10 @@ pub fn run(scenario: &Scenario, args: &BenchDiagnoseArgs) -> Result<()> {
     let wav = tmp.path().join("recording.wav");
     write_atomic(
         &wav,
-        &geardyn_scenario::recording::wav_f32(args.fs.round() as u32, &[&rec.acceleration, &rec.tacho]),
+        &geardyn_scenario::recording::wav_f32(
+            args.fs.round() as u32,
+            &[&rec.acceleration, &rec.tacho],
+        ),
     )?;
     let cache = tmp.path().join("cache");
     let diag = |out: &str| DiagnoseArgs {
@@ -156,7 +159,17 @@ pub fn heldout(scenario: &Scenario, args: &HeldoutArgs) -> Result<()> {
     let t0 = Instant::now();
     let (trials, rows) = geardyn_scenario::heldout::run(scenario, &s, Some(tmp.path()))?;
     let wall = t0.elapsed().as_secs_f64();
-    let mut tc = Csv::new(&["snr_db", "truth", "severity", "tooth", "fault_type", "probability", "severity_estimate", "severity_low", "severity_high"]);
+    let mut tc = Csv::new(&[
+        "snr_db",
+        "truth",
+        "severity",
+        "tooth",
+        "fault_type",
+        "probability",
+        "severity_estimate",
+        "severity_low",
+        "severity_high",
+    ]);
     for t in &trials {
         tc.row(&[
             num(t.snr_db),
@@ -170,7 +183,16 @@ pub fn heldout(scenario: &Scenario, args: &HeldoutArgs) -> Result<()> {
             num(t.severity_high),
         ]);
     }
-    let mut rc = Csv::new(&["snr_db", "truth", "trials", "detected", "correct_type", "mean_severity_error_of_range", "max_severity_error_of_range", "interval_coverage"]);
+    let mut rc = Csv::new(&[
+        "snr_db",
+        "truth",
+        "trials",
+        "detected",
+        "correct_type",
+        "mean_severity_error_of_range",
+        "max_severity_error_of_range",
+        "interval_coverage",
+    ]);
     println!("| SNR [dB] | truth | trials | diagnosed faulty | right type | mean severity error / range | max | 90 % interval holds truth |");
     println!("|---:|---|---:|---:|---:|---:|---:|---:|");
     for r in &rows {
@@ -184,7 +206,13 @@ pub fn heldout(scenario: &Scenario, args: &HeldoutArgs) -> Result<()> {
             num(r.max_severity_error),
             num(r.interval_coverage),
         ]);
-        let sev = |v: f64| if r.truth == FaultType::Healthy { "-".to_string() } else { format!("{:.1} %", 100.0 * v) };
+        let sev = |v: f64| {
+            if r.truth == FaultType::Healthy {
+                "-".to_string()
+            } else {
+                format!("{:.1} %", 100.0 * v)
+            }
+        };
         println!(
             "| {} | {} | {} | {:.0} % | {:.0} % | {} | {} | {} |",
             r.snr_db,
@@ -194,16 +222,25 @@ pub fn heldout(scenario: &Scenario, args: &HeldoutArgs) -> Result<()> {
             100.0 * r.correct_type,
             sev(r.mean_severity_error),
             sev(r.max_severity_error),
-            if r.truth == FaultType::Healthy { "-".to_string() } else { format!("{:.0} %", 100.0 * r.interval_coverage) }
+            if r.truth == FaultType::Healthy {
+                "-".to_string()
+            } else {
+                format!("{:.0} %", 100.0 * r.interval_coverage)
+            }
         );
     }
-    eprintln!("{} trials in {wall:.1} s on {} threads", trials.len(), rayon::current_num_threads());
+    eprintln!(
+        "{} trials in {wall:.1} s on {} threads",
+        trials.len(),
+        rayon::current_num_threads()
+    );
     if let Some(out) = &args.out {
         tc.write(&out.join("heldout_trials.csv"))?;
         rc.write(&out.join("heldout_table.csv"))?;
         write_atomic(
             &out.join("heldout_table.json"),
-            serde_json::to_string_pretty(&json!({"settings": s, "rows": rows, "wall_s": wall}))?.as_bytes(),
+            serde_json::to_string_pretty(&json!({"settings": s, "rows": rows, "wall_s": wall}))?
+                .as_bytes(),
         )?;
     }
     Ok(())

@@ -12,7 +12,9 @@ use std::path::{Path, PathBuf};
 use anyhow::Result;
 use clap::Args;
 use geardyn::diagnose::{EstimateSettings, FaultType};
-use geardyn_scenario::diagnose::{default_cache_dir, diagnose, Diagnosis, LibraryGrid, SpeedSource, TSA_POINTS};
+use geardyn_scenario::diagnose::{
+    default_cache_dir, diagnose, Diagnosis, LibraryGrid, SpeedSource, TSA_POINTS,
+};
 use geardyn_scenario::recording::{read_signals, Signals};
 use serde_json::json;
 
@@ -78,7 +80,12 @@ fn inputs(args: &DiagnoseArgs) -> Result<(Signals, String, f64, Option<Vec<f64>>
             .iter()
             .find(|(n, _)| !is_tacho_name(n))
             .map(|(n, _)| n.clone())
-            .ok_or_else(|| UsageError(format!("{}: every channel looks like a tacho; name the signal with --channel", args.signal.display())))?,
+            .ok_or_else(|| {
+                UsageError(format!(
+                    "{}: every channel looks like a tacho; name the signal with --channel",
+                    args.signal.display()
+                ))
+            })?,
     };
     let fs = match (args.fs, sig.sample_rate_hz) {
         (Some(given), Some(file)) if (given - file).abs() > 1e-6 * file => {
@@ -99,7 +106,10 @@ fn inputs(args: &DiagnoseArgs) -> Result<(Signals, String, f64, Option<Vec<f64>>
         }
     };
     if !(fs.is_finite() && fs > 0.0) {
-        return Err(UsageError(format!("invalid --fs {fs}: must be a positive number of Hz")).into());
+        return Err(UsageError(format!(
+            "invalid --fs {fs}: must be a positive number of Hz"
+        ))
+        .into());
     }
     let tacho = match &args.tacho {
         None => None,
@@ -156,7 +166,15 @@ pub fn run(scenario: &Scenario, args: &DiagnoseArgs) -> Result<Diagnosis> {
     };
     let grid = LibraryGrid::default();
     let settings = EstimateSettings::default();
-    let d = diagnose(scenario, &signal, fs, source, cache.as_deref(), &grid, &settings)?;
+    let d = diagnose(
+        scenario,
+        &signal,
+        fs,
+        source,
+        cache.as_deref(),
+        &grid,
+        &settings,
+    )?;
     write(
         &d,
         args,
@@ -246,7 +264,13 @@ fn write(d: &Diagnosis, args: &DiagnoseArgs, w: &Written<'_>) -> Result<()> {
     let e = &d.estimate;
     let s = summary(d, args, channel, fs, w.settings, w.torque_nm);
     // tsa.csv
-    let mut tsa = Csv::new(&["pinion_angle_deg", "tsa_m_per_s2", "tsa_bands_m_per_s2", "best_fit_m_per_s2", "residual_m_per_s2"]);
+    let mut tsa = Csv::new(&[
+        "pinion_angle_deg",
+        "tsa_m_per_s2",
+        "tsa_bands_m_per_s2",
+        "best_fit_m_per_s2",
+        "residual_m_per_s2",
+    ]);
     for i in 0..TSA_POINTS {
         tsa.row(&[
             num(360.0 * i as f64 / TSA_POINTS as f64),
@@ -286,14 +310,19 @@ fn write(d: &Diagnosis, args: &DiagnoseArgs, w: &Written<'_>) -> Result<()> {
         "revolutions": d.indicators.revolutions,
         "note": "NA4* and NB4* against the recording's own running average (no healthy reference recording given)",
     });
-    let angle: Vec<f64> = (0..TSA_POINTS).map(|i| 360.0 * i as f64 / TSA_POINTS as f64).collect();
+    let angle: Vec<f64> = (0..TSA_POINTS)
+        .map(|i| 360.0 * i as f64 / TSA_POINTS as f64)
+        .collect();
     // The TSA around the residual's largest excursion (the faulty tooth's
     // mesh, for a local fault), four mesh periods either side.
     let peak = d
         .residual
         .iter()
         .enumerate()
-        .fold((0, 0.0f64), |b, (i, v)| if v.abs() > b.1 { (i, v.abs()) } else { b })
+        .fold(
+            (0, 0.0f64),
+            |b, (i, v)| if v.abs() > b.1 { (i, v.abs()) } else { b },
+        )
         .0;
     let teeth = e.bands.first().map_or(29, |b| (b.0 + b.1) / 2);
     let half = 4.0 * 360.0 / teeth as f64;
@@ -317,7 +346,11 @@ fn write(d: &Diagnosis, args: &DiagnoseArgs, w: &Written<'_>) -> Result<()> {
         v.sort_by(|a, b| a.0.total_cmp(&b.0));
         v
     };
-    let lmax = e.fits.iter().map(|f| f.log_likelihood).fold(f64::NEG_INFINITY, f64::max);
+    let lmax = e
+        .fits
+        .iter()
+        .map(|f| f.log_likelihood)
+        .fold(f64::NEG_INFINITY, f64::max);
     let floor = -500.0;
     let curve = |f: FaultType| -> Vec<(f64, f64)> {
         e.fits
@@ -355,28 +388,45 @@ fn write(d: &Diagnosis, args: &DiagnoseArgs, w: &Written<'_>) -> Result<()> {
             Figure::new("Residual signal of the TSA")
                 .x_label("pinion angle [deg]")
                 .y_label("acceleration [m/s^2]")
-                .series(Series::from_xy(crate::plot::SeriesKind::Line, "", &angle, &d.residual)),
+                .series(Series::from_xy(
+                    crate::plot::SeriesKind::Line,
+                    "",
+                    &angle,
+                    &d.residual,
+                )),
         )
         .panel(
             Figure::new("Log likelihood over crack size")
                 .x_label("crack percentage [%]")
                 .y_label("log likelihood - max [-]")
                 .series(Series::line("crack", curve(FaultType::Crack)))
-                .series(Series::line("healthy", level(grid.crack_pct.last().copied().unwrap_or(75.0)))),
+                .series(Series::line(
+                    "healthy",
+                    level(grid.crack_pct.last().copied().unwrap_or(75.0)),
+                )),
         )
         .panel(
             Figure::new("Log likelihood over spall size")
                 .x_label("spall length [mm]")
                 .y_label("log likelihood - max [-]")
                 .series(Series::line("spall", curve(FaultType::Spall)))
-                .series(Series::line("healthy", level(grid.spall_mm.last().copied().unwrap_or(70.0)))),
+                .series(Series::line(
+                    "healthy",
+                    level(grid.spall_mm.last().copied().unwrap_or(70.0)),
+                )),
         );
     let png = grid_fig.render_png()?;
     let svg = grid_fig.render_svg()?;
     let html = html_page(d, channel, fs, &s);
     let out = &args.out;
-    write_atomic(&out.join("summary.json"), serde_json::to_string_pretty(&s)?.as_bytes())?;
-    write_atomic(&out.join("indicators.json"), serde_json::to_string_pretty(&ind)?.as_bytes())?;
+    write_atomic(
+        &out.join("summary.json"),
+        serde_json::to_string_pretty(&s)?.as_bytes(),
+    )?;
+    write_atomic(
+        &out.join("indicators.json"),
+        serde_json::to_string_pretty(&ind)?.as_bytes(),
+    )?;
     tsa.write(&out.join("tsa.csv"))?;
     fits.write(&out.join("fits.csv"))?;
     write_atomic(&out.join("evidence.png"), &png)?;
@@ -394,7 +444,11 @@ fn html_page(d: &Diagnosis, channel: &str, fs: f64, s: &serde_json::Value) -> St
         format!(
             "{:.1} {} (90 % interval {:.1} to {:.1})",
             e.severity.estimate,
-            if e.fault_type == FaultType::Crack { "% crack" } else { "mm spall length" },
+            if e.fault_type == FaultType::Crack {
+                "% crack"
+            } else {
+                "mm spall length"
+            },
             e.severity.low,
             e.severity.high
         )
@@ -431,7 +485,7 @@ fn html_page(d: &Diagnosis, channel: &str, fs: f64, s: &serde_json::Value) -> St
         ph = p.healthy,
         pc = p.crack,
         ps = p.spall,
-        sig = html_escape(&s["signal"].as_str().unwrap_or("").to_string()),
+        sig = html_escape(s["signal"].as_str().unwrap_or("")),
         channel = html_escape(channel),
         speed = d.speed_rpm,
         src = d.speed_source,
@@ -439,7 +493,11 @@ fn html_page(d: &Diagnosis, channel: &str, fs: f64, s: &serde_json::Value) -> St
         hi = d.speed_range_rpm.1,
         revs = d.revolutions,
         lib = d.library_speed_rpm,
-        cache = if d.library.hit { "read from the cache" } else { "built" },
+        cache = if d.library.hit {
+            "read from the cache"
+        } else {
+            "built"
+        },
         fm0 = m.fm0,
         fm4 = m.fm4,
         m6a = m.m6a,
@@ -448,12 +506,22 @@ fn html_page(d: &Diagnosis, channel: &str, fs: f64, s: &serde_json::Value) -> St
         slf = m.sideband_level_factor,
         si = m.sideband_index,
         eo = m.energy_operator,
-        na4 = d.indicators.na4.last().map_or("-".into(), |v| format!("{v:.4}")),
-        nb4 = d.indicators.nb4.last().map_or("-".into(), |v| format!("{v:.4}")),
+        na4 = d
+            .indicators
+            .na4
+            .last()
+            .map_or("-".into(), |v| format!("{v:.4}")),
+        nb4 = d
+            .indicators
+            .nb4
+            .last()
+            .map_or("-".into(), |v| format!("{v:.4}")),
         method = html_escape(s["method"].as_str().unwrap_or("")),
     )
 }
 
 fn html_escape(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
 }

@@ -96,7 +96,11 @@ pub fn run(scenario: &Scenario, args: &SynthArgs) -> Result<()> {
     if let Some(l) = args.spall_mm {
         faults.extend(library_fault(&pair, FaultType::Spall, l, args.tooth)?);
     }
-    if !(args.fs.is_finite() && args.fs >= 1.0 && args.fs <= 4_294_967_295.0 && args.fs.fract() == 0.0) {
+    if !(args.fs.is_finite()
+        && args.fs >= 1.0
+        && args.fs <= 4_294_967_295.0
+        && args.fs.fract() == 0.0)
+    {
         return Err(UsageError(format!(
             "invalid --fs {}: must be a whole number of Hz (a WAV header holds an integer rate)",
             args.fs
@@ -123,15 +127,15 @@ pub fn run(scenario: &Scenario, args: &SynthArgs) -> Result<()> {
     };
     let (rec, truth) = synth(scenario, &faults, &path, &settings)?;
     let n = rec.acceleration.len();
-    let time: Vec<f64> = (0..n).map(|i| i as f64 / rec.sample_rate_hz).collect();
     let mut csv = Csv::new(&CHANNELS);
     let mut flat = Vec::with_capacity(3 * n);
-    for i in 0..n {
-        let row = [time[i], rec.acceleration[i], rec.tacho[i]];
+    for (i, (a, t)) in rec.acceleration.iter().zip(&rec.tacho).enumerate() {
+        let row = [i as f64 / rec.sample_rate_hz, *a, *t];
         csv.row(&row.map(num));
         flat.extend_from_slice(&row);
     }
-    let range = geardyn_scenario::heldout::severity_range(&LibraryGrid::default(), truth.fault_type);
+    let range =
+        geardyn_scenario::heldout::severity_range(&LibraryGrid::default(), truth.fault_type);
     let meta = json!({
         "sample_rate_hz": rec.sample_rate_hz,
         "samples": n,
@@ -171,7 +175,10 @@ pub fn run(scenario: &Scenario, args: &SynthArgs) -> Result<()> {
     )?;
     csv.write(&out.join("recording.csv"))?;
     write_atomic(&out.join("recording.npy"), &npy_f64_2d(n, 3, &flat))?;
-    write_atomic(&out.join("recording.json"), serde_json::to_string_pretty(&meta)?.as_bytes())?;
+    write_atomic(
+        &out.join("recording.json"),
+        serde_json::to_string_pretty(&meta)?.as_bytes(),
+    )?;
     eprintln!(
         "{n} samples at {} Hz: {} {} {} at {} rpm, SNR {}",
         rec.sample_rate_hz,

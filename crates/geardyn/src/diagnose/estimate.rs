@@ -263,7 +263,9 @@ fn band_weights(power: &[f64], w: usize, degree: usize) -> Vec<Vec<f64>> {
 fn invert_spd(g: &[Vec<f64>]) -> Vec<Vec<f64>> {
     let n = g.len();
     let mut a: Vec<Vec<f64>> = g.to_vec();
-    let mut inv: Vec<Vec<f64>> = (0..n).map(|i| (0..n).map(|j| f64::from(u8::from(i == j))).collect()).collect();
+    let mut inv: Vec<Vec<f64>> = (0..n)
+        .map(|i| (0..n).map(|j| f64::from(u8::from(i == j))).collect())
+        .collect();
     for c in 0..n {
         let p = (c..n)
             .max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))
@@ -345,7 +347,11 @@ fn fit_template(
     }
     let phi = 0.5 * (a + b);
     let (g, g2) = g_eval(&r, phi);
-    let (phase, g) = if g >= best_g { (phi, g) } else { (best_phi, best_g) };
+    let (phase, g) = if g >= best_g {
+        (phi, g)
+    } else {
+        (best_phi, best_g)
+    };
     // The fitted orders at the best angle: c = Gram^-1 v per band, applied
     // through the weights: X^_k = S_k e^{-i k phi} sum_a W(m_k, a) P_a e^{i k_a phi}.
     let mut fitted = vec![Complex64::new(0.0, 0.0); x.len()];
@@ -410,7 +416,11 @@ pub fn estimate(
     let bands: Vec<(usize, usize)> = (1..=harmonics).map(|h| (h * z - w, h * z + w)).collect();
     let x = &measured.orders;
     if x.iter().any(|c| !(c.re.is_finite() && c.im.is_finite())) {
-        return Err(Error::invalid("signal", "non-finite orders", "every sample must be finite"));
+        return Err(Error::invalid(
+            "signal",
+            "non-finite orders",
+            "every sample must be finite",
+        ));
     }
     let accel = |f: &crate::sensor::ForceOrders| {
         let mut a = f.acceleration(path, speed_rpm);
@@ -422,7 +432,8 @@ pub fn estimate(
         .ok_or_else(|| Error::invalid("library", "no healthy", "needs one"))?;
     let s_h = accel(&healthy.forces);
     // Candidates: (fault, severity, template).
-    let mut cands: Vec<(FaultType, f64, Vec<Complex64>)> = vec![(FaultType::Healthy, 0.0, s_h.clone())];
+    let mut cands: Vec<(FaultType, f64, Vec<Complex64>)> =
+        vec![(FaultType::Healthy, 0.0, s_h.clone())];
     for f in [FaultType::Crack, FaultType::Spall] {
         let mut prev = (0.0, s_h.clone());
         for sig in library.of(f) {
@@ -447,7 +458,8 @@ pub fn estimate(
         cands
             .into_par_iter()
             .map(|(f, sev, s)| {
-                let d = (deg_detect != deg).then(|| fit_template(x, s.clone(), &bands, z, deg_detect));
+                let d =
+                    (deg_detect != deg).then(|| fit_template(x, s.clone(), &bands, z, deg_detect));
                 let fit = fit_template(x, s, &bands, z, deg);
                 let d = d.unwrap_or_else(|| Fit {
                     fitted: Vec::new(),
@@ -460,7 +472,10 @@ pub fn estimate(
     let k_bins = bands.len() * (2 * w + 1);
     let rss_min = fits.iter().map(|f| f.2.rss).fold(f64::INFINITY, f64::min);
     let dof = (k_bins.saturating_sub(harmonics * (settings.gain_degree + 1) + 1)).max(1) as f64;
-    let sigma2 = measured.noise_variance.max(rss_min / dof).max(f64::MIN_POSITIVE);
+    let sigma2 = measured
+        .noise_variance
+        .max(rss_min / dof)
+        .max(f64::MIN_POSITIVE);
     // Akaike's penalty for the gain polynomial's terms beyond the constant,
     // which only a signature with sidebands can use: 1 per real parameter,
     // 2 per complex coefficient.
@@ -488,9 +503,8 @@ pub fn estimate(
             phase_rad: fit.phase,
         });
     }
-    let max_of = |g: &dyn Fn(&CandidateFit) -> f64| {
-        out_fits.iter().map(g).fold(f64::NEG_INFINITY, f64::max)
-    };
+    let max_of =
+        |g: &dyn Fn(&CandidateFit) -> f64| out_fits.iter().map(g).fold(f64::NEG_INFINITY, f64::max);
     let lmax = max_of(&|c| c.log_likelihood);
     let lmax_noise = max_of(&|c| c.log_likelihood_noise);
     let mean_l = |f: FaultType| {
@@ -518,7 +532,11 @@ pub fn estimate(
         v
     };
     let (lc, ls) = (split(FaultType::Crack), split(FaultType::Spall));
-    let m = lc.iter().chain(&ls).copied().fold(f64::NEG_INFINITY, f64::max);
+    let m = lc
+        .iter()
+        .chain(&ls)
+        .copied()
+        .fold(f64::NEG_INFINITY, f64::max);
     let mean_exp = |v: &[f64]| v.iter().map(|l| (l - m).exp()).sum::<f64>() / v.len() as f64;
     let (wc, ws) = (mean_exp(&lc), mean_exp(&ls));
     let tot = ph + pc + ps;
@@ -638,7 +656,9 @@ mod tests {
                     .sum::<Complex64>()
                     / e;
                 rss += (lo..=hi)
-                    .map(|k| (x[k] - c * s[k] * Complex64::from_polar(1.0, -(k as f64) * phi)).norm_sqr())
+                    .map(|k| {
+                        (x[k] - c * s[k] * Complex64::from_polar(1.0, -(k as f64) * phi)).norm_sqr()
+                    })
                     .sum::<f64>();
             }
             rss
@@ -664,7 +684,11 @@ mod tests {
         let x: Vec<Complex64> = (0..n)
             .map(|k| Complex64::new((k as f64 * 1.1).cos(), (k as f64 * 0.5).sin()))
             .collect();
-        let bands = vec![(z - w, z + w), (2 * z - w, 2 * z + w), (3 * z - w, 3 * z + w)];
+        let bands = vec![
+            (z - w, z + w),
+            (2 * z - w, 2 * z + w),
+            (3 * z - w, 3 * z + w),
+        ];
         let fit = fit_template(&x, s.clone(), &bands, z, 2);
         let mut rss = 0.0;
         for &(lo, hi) in &bands {
@@ -672,13 +696,16 @@ mod tests {
                 let dot: Complex64 = (lo..=hi)
                     .map(|k| {
                         let u = (k as f64 - (lo + w) as f64) / w as f64;
-                        let b = s[k] * u.powi(q) * Complex64::from_polar(1.0, -(k as f64) * fit.phase);
+                        let b =
+                            s[k] * u.powi(q) * Complex64::from_polar(1.0, -(k as f64) * fit.phase);
                         b.conj() * (x[k] - fit.fitted[k])
                     })
                     .sum();
                 assert!(dot.norm() < 1e-9, "band {lo}: q = {q}: {dot}");
             }
-            rss += (lo..=hi).map(|k| (x[k] - fit.fitted[k]).norm_sqr()).sum::<f64>();
+            rss += (lo..=hi)
+                .map(|k| (x[k] - fit.fitted[k]).norm_sqr())
+                .sum::<f64>();
         }
         assert!((rss - fit.rss).abs() < 1e-9 * rss, "{rss} {}", fit.rss);
         // More freedom never fits worse.
@@ -690,6 +717,10 @@ mod tests {
         let pts: Vec<(f64, f64)> = (0..10).map(|i| (1.0 + 2.0 * i as f64, 1.0)).collect();
         // Cells [0, 20]: quantiles p -> 20 p.
         let s = posterior_quantiles(&pts, "u");
-        assert!((s.estimate - 10.0).abs() < 1e-12 && (s.low - 1.0).abs() < 1e-12 && (s.high - 19.0).abs() < 1e-12);
+        assert!(
+            (s.estimate - 10.0).abs() < 1e-12
+                && (s.low - 1.0).abs() < 1e-12
+                && (s.high - 19.0).abs() < 1e-12
+        );
     }
 }

@@ -114,11 +114,16 @@ impl SignatureLibrary {
 
     /// The healthy signature.
     pub fn healthy(&self) -> Option<&Signature> {
-        self.signatures.iter().find(|s| s.fault == FaultType::Healthy)
+        self.signatures
+            .iter()
+            .find(|s| s.fault == FaultType::Healthy)
     }
 
     /// The signatures of `fault`, in order.
     pub fn of(&self, fault: FaultType) -> Vec<&Signature> {
-        self.signatures.iter().filter(|s| s.fault == fault).collect()
+        self.signatures
+            .iter()
+            .filter(|s| s.fault == fault)
+            .collect()
     }
 }

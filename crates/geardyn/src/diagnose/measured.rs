@@ -76,7 +76,10 @@ impl MeasuredOrders {
         mean.iter_mut().for_each(|a| *a /= m as f64);
         let mut var = 0.0;
         for k in band.0..=band.1 {
-            var += spectra.iter().map(|s| (s[k] - mean[k]).norm_sqr()).sum::<f64>();
+            var += spectra
+                .iter()
+                .map(|s| (s[k] - mean[k]).norm_sqr())
+                .sum::<f64>();
         }
         let noise_variance = var / ((m * (m - 1)) as f64 * (band.1 - band.0 + 1) as f64);
         Ok(MeasuredOrders {
@@ -111,9 +114,18 @@ mod tests {
         let mo = MeasuredOrders::from_records(&rec, (10, 100)).unwrap();
         let expect = sd * sd / (n * mo.revolutions) as f64;
         // 91 orders x ~199 records: the estimate's relative error ~ 1/sqrt(91 * 199) = 0.7 %.
-        assert!((mo.noise_variance / expect - 1.0).abs() < 0.05, "{} {expect}", mo.noise_variance);
+        assert!(
+            (mo.noise_variance / expect - 1.0).abs() < 0.05,
+            "{} {expect}",
+            mo.noise_variance
+        );
         let short = RevolutionRecords::from_signal(&x[..n * 10], pos, cfg).unwrap();
-        let e = MeasuredOrders::from_records(&short, (10, 100)).unwrap_err().to_string();
-        assert!(e.contains("revolutions") && e.contains("at least 20"), "{e}");
+        let e = MeasuredOrders::from_records(&short, (10, 100))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("revolutions") && e.contains("at least 20"),
+            "{e}"
+        );
     }
 }

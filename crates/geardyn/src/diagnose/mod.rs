@@ -26,4 +26,6 @@ pub use self::estimate::{
 };
 pub use self::library::{FaultType, Signature, SignatureLibrary};
 pub use self::measured::{MeasuredOrders, MIN_REVOLUTIONS};
-pub use self::tacho::{angle_from_pulses, pulse_times, refine_speed, ShaftAngle, MISSING_PULSE_RATIO};
+pub use self::tacho::{
+    angle_from_pulses, pulse_times, refine_speed, ShaftAngle, MISSING_PULSE_RATIO,
+};

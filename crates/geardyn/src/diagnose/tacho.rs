@@ -56,7 +56,7 @@ pub fn pulse_times(tacho: &[f64], sample_rate_hz: f64) -> Result<Vec<f64>> {
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
             (a.min(*v), b.max(*v))
         });
-    if tacho.len() < 2 || !(hi > lo) {
+    if tacho.len() < 2 || hi <= lo {
         return Err(Error::invalid(
             "tacho",
             format!("a constant signal of {} samples", tacho.len()),
@@ -193,14 +193,22 @@ pub fn angle_from_pulses(
 ///
 /// Errors: no clear line there (the peak under 10 times the band's median):
 /// a wrong `--speed` or sample rate.
-pub fn refine_speed(signal: &[f64], sample_rate_hz: f64, nominal_rpm: f64, teeth: usize) -> Result<f64> {
+pub fn refine_speed(
+    signal: &[f64],
+    sample_rate_hz: f64,
+    nominal_rpm: f64,
+    teeth: usize,
+) -> Result<f64> {
     let n = signal.len();
     let f_mesh = teeth as f64 * nominal_rpm / 60.0;
-    if !(f_mesh < 0.45 * sample_rate_hz) {
+    if f_mesh >= 0.45 * sample_rate_hz {
         return Err(Error::invalid(
             "sample_rate_hz",
             sample_rate_hz,
-            format!("must be above {:.0} Hz: the mesh frequency at {nominal_rpm} rpm is {f_mesh:.1} Hz", f_mesh / 0.45),
+            format!(
+                "must be above {:.0} Hz: the mesh frequency at {nominal_rpm} rpm is {f_mesh:.1} Hz",
+                f_mesh / 0.45
+            ),
         ));
     }
     let mut planner = RealFftPlanner::<f64>::new();
@@ -217,14 +225,15 @@ pub fn refine_speed(signal: &[f64], sample_rate_hz: f64, nominal_rpm: f64, teeth
     let lo = ((f_mesh * 0.97 / df).floor() as usize).max(1);
     let hi = ((f_mesh * 1.03 / df).ceil() as usize).min(spec.len() - 2);
     let mags: Vec<f64> = spec[lo..=hi].iter().map(|c| c.norm()).collect();
-    let (ip, peak) = mags
-        .iter()
-        .enumerate()
-        .fold((0, 0.0), |(bi, bv), (i, v)| if *v > bv { (i, *v) } else { (bi, bv) });
+    let (ip, peak) =
+        mags.iter().enumerate().fold(
+            (0, 0.0),
+            |(bi, bv), (i, v)| if *v > bv { (i, *v) } else { (bi, bv) },
+        );
     let mut sorted = mags.clone();
     sorted.sort_by(f64::total_cmp);
     let median = sorted[sorted.len() / 2];
-    if !(peak > 10.0 * median) {
+    if peak <= 10.0 * median {
         return Err(Error::invalid(
             "speed_rpm",
             nominal_rpm,
@@ -237,7 +246,11 @@ pub fn refine_speed(signal: &[f64], sample_rate_hz: f64, nominal_rpm: f64, teeth
     let l = |j: usize| spec[j].norm().max(f64::MIN_POSITIVE).ln();
     let (a, b, c) = (l(k - 1), l(k), l(k + 1));
     let denom = a - 2.0 * b + c;
-    let delta = if denom.abs() > 0.0 { 0.5 * (a - c) / denom } else { 0.0 };
+    let delta = if denom.abs() > 0.0 {
+        0.5 * (a - c) / denom
+    } else {
+        0.0
+    };
     Ok((k as f64 + delta.clamp(-0.5, 0.5)) * df * 60.0 / teeth as f64)
 }
 
@@ -248,7 +261,13 @@ mod tests {
     fn tacho(fs: f64, rpm: f64, secs: f64) -> Vec<f64> {
         let f = rpm / 60.0;
         (0..(fs * secs) as usize)
-            .map(|i| if (i as f64 / fs * f + 0.3).rem_euclid(1.0) < 0.25 { 5.0 } else { 0.0 })
+            .map(|i| {
+                if (i as f64 / fs * f + 0.3).rem_euclid(1.0) < 0.25 {
+                    5.0
+                } else {
+                    0.0
+                }
+            })
             .collect()
     }
 
@@ -262,7 +281,11 @@ mod tests {
             assert!((t - (m as f64 + 0.7) / 50.0).abs() < 1.0 / fs, "{m} {t}");
         }
         let a = angle_from_pulses(&p, 1, 20_000, fs).unwrap();
-        assert!((a.mean_speed_rpm - 3000.0).abs() < 0.5, "{}", a.mean_speed_rpm);
+        assert!(
+            (a.mean_speed_rpm - 3000.0).abs() < 0.5,
+            "{}",
+            a.mean_speed_rpm
+        );
         // A square-wave tacho times each edge to half a sample (the mid
         // level falls halfway between a 0 and a 5 V sample wherever the
         // true edge is): the angle is within that much rotation, with the
@@ -284,8 +307,13 @@ mod tests {
         let i0 = (p[10] * fs) as usize;
         x[i0 - 5..i0 + 200].iter_mut().for_each(|v| *v = 0.0);
         let p = pulse_times(&x, fs).unwrap();
-        let e = angle_from_pulses(&p, 1, x.len(), fs).unwrap_err().to_string();
-        assert!(e.contains("missing tacho pulses") && e.contains("pulses 9 and 10"), "{e}");
+        let e = angle_from_pulses(&p, 1, x.len(), fs)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("missing tacho pulses") && e.contains("pulses 9 and 10"),
+            "{e}"
+        );
         x[7] = f64::NAN;
         let e = pulse_times(&x, fs).unwrap_err().to_string();
         assert!(e.contains("tacho[7]"), "{e}");
@@ -296,7 +324,9 @@ mod tests {
         let fs = 10_000.0;
         let true_rpm = 3011.0;
         let f = 29.0 * true_rpm / 60.0;
-        let x: Vec<f64> = (0..50_000).map(|i| (TAU * f * i as f64 / fs).sin()).collect();
+        let x: Vec<f64> = (0..50_000)
+            .map(|i| (TAU * f * i as f64 / fs).sin())
+            .collect();
         let r = refine_speed(&x, fs, 3000.0, 29).unwrap();
         assert!((r - true_rpm).abs() < 0.05, "{r}");
         let e = refine_speed(&x, fs, 2000.0, 29).unwrap_err().to_string();

@@ -32,8 +32,8 @@
 //! `theta = 2 pi m / pulses_per_revolution`, each high for a quarter of its
 //! pulse spacing.
 
-use realfft::num_complex::Complex64;
 use rayon::prelude::*;
+use realfft::num_complex::Complex64;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::TAU;
 
@@ -211,8 +211,7 @@ pub fn synthesize(
             "must be positive, with at most 1e9 samples",
         ));
     }
-    if settings.tacho_pulses_per_revolution == 0 || settings.tacho_pulses_per_revolution > 1024
-    {
+    if settings.tacho_pulses_per_revolution == 0 || settings.tacho_pulses_per_revolution > 1024 {
         return Err(Error::invalid(
             "tacho_pulses_per_revolution",
             settings.tacho_pulses_per_revolution,
@@ -221,7 +220,8 @@ pub fn synthesize(
     }
     let sp = settings.speed;
     let n = (t_len * fs).round() as usize;
-    let f_max = sp.mean_rpm / 60.0 * (1.0 + sp.drift_fraction.abs() / 2.0 + sp.fluctuation_fraction.abs());
+    let f_max =
+        sp.mean_rpm / 60.0 * (1.0 + sp.drift_fraction.abs() / 2.0 + sp.fluctuation_fraction.abs());
     let k_max = ((0.4 * fs / f_max).floor() as usize).min(forces.max_order().saturating_sub(1));
     if k_max < teeth {
         return Err(Error::invalid(
