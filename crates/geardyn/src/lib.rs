@@ -26,7 +26,10 @@
 //! 10. [`severity`]: the top layer, fault-severity studies: healthy and faulty
 //!     runs over a list of fault sizes at one speed, every indicator against
 //!     the severity, Spearman monotonicity scores and the paper's sensitivity
-//!     table computed by a stated rule.
+//!     table computed by a stated rule;
+//! 11. [`orbits`]: periodic orbits by shooting, their pseudo-arclength
+//!     continuation with Floquet stability and bifurcation points, and basins
+//!     of attraction.
 //!
 //! Inside the library every quantity is in SI units (m, rad, N, kg, s);
 //! conversion to the field's units (mm, deg, rpm) happens at the edges.
@@ -41,6 +44,7 @@ pub mod fe;
 pub mod geometry;
 pub mod indicators;
 pub mod ode;
+pub mod orbits;
 pub mod profile;
 pub mod severity;
 pub mod stiffness;

@@ -1,0 +1,4 @@
+//! Periodic orbits: shooting, continuation, Floquet stability, basins.
+
+mod duffing;
+mod gear;
