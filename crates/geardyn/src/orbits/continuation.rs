@@ -102,7 +102,7 @@ impl Default for ContinuationOptions {
             max_parameter_step: 50.0,
             min_tangent_cos: 0.95,
             max_corrector: 8,
-            max_points: 20_000,
+            max_points: 5_000,
             locate_tol: 0.01,
             transient_periods: 300,
             switch_depth: 1,
@@ -232,6 +232,9 @@ pub enum StopReason {
     MaxPoints,
     /// The step fell below `ds_min` (with the last corrector's error).
     StepTooSmall(String),
+    /// The branch came back to its first point: a closed curve (the
+    /// period-doubled orbits between two period doublings form one).
+    ClosedLoop,
 }
 
 /// A branch of period-`k` orbits.
@@ -502,6 +505,7 @@ pub fn continue_branch<F: OrbitFamily>(
         t.iter_mut().for_each(|v| *v = -*v);
     }
     let mut points = vec![ctx.point(&first, &t)?];
+    let (origin, t_origin) = (first.u.clone(), t.clone());
     let mut cur = first;
     let mut bifurcations = Vec::new();
     let mut ds = opts.ds;
@@ -557,6 +561,12 @@ pub fn continue_branch<F: OrbitFamily>(
         let p = cur.u[n] * opts.parameter_scale;
         if p < lo || p > hi {
             break StopReason::EndOfRange;
+        }
+        // Back at the first point (within the step just taken), heading the
+        // same way: the branch is a closed curve and would repeat.
+        let back: Vec<f64> = cur.u.iter().zip(&origin).map(|(a, b)| a - b).collect();
+        if points.len() > 4 && dot(&back, &back).sqrt() < ds && dot(&t, &t_origin) > 0.0 {
+            break StopReason::ClosedLoop;
         }
     };
     Ok(Branch {
@@ -685,6 +695,24 @@ pub fn diagram<F: OrbitFamily>(
                 .cloned()
                 .collect();
             for pd in pds {
+                // A period doubling the period-doubled branch of an earlier
+                // one already passes through (a bubble's second end).
+                let known = branches.iter().any(|b| {
+                    b.multiplicity == 2 * pd.multiplicity
+                        && b.points.iter().any(|p| {
+                            (p.parameter - pd.parameter).abs() <= opts.max_parameter_step
+                                && p.state
+                                    .iter()
+                                    .zip(&pd.point.state)
+                                    .map(|(a, c)| (a - c) * (a - c))
+                                    .sum::<f64>()
+                                    .sqrt()
+                                    < opts.ds_max
+                        })
+                });
+                if known {
+                    continue;
+                }
                 if let Ok(mut b) = switch_at(family, &pd, range, opts) {
                     b.parent = Some(i);
                     branches.push(b);
