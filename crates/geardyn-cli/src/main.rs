@@ -180,6 +180,10 @@ enum Command {
     Evolve(commands::evolve::EvolveArgs),
     /// A grid of runs (speed x fault size x any scenario field) into a resumable Parquet store; `sweep status|merge|export`.
     Sweep(commands::sweep::SweepArgs),
+    /// Periodic orbits by shooting and pseudo-arclength continuation in speed or a field: branches, Floquet stability, folds and period doublings.
+    Continuation(commands::orbits::ContinuationArgs),
+    /// Basins of attraction at one speed: which initial (delta, rate) settles on which attractor.
+    Basins(commands::orbits::BasinsArgs),
     /// Benchmarks (`geardyn bench bifurcation`).
     Bench {
         #[command(subcommand)]
@@ -218,6 +222,8 @@ fn run(cli: Cli) -> Result<()> {
         Command::Paper(args) => commands::paper::run(&load()?, args).map(|_| ()),
         Command::Bifurcation(args) => commands::bifurcation::run(&load()?, args),
         Command::Evolve(args) => commands::evolve::run(&load()?, args),
+        Command::Continuation(args) => commands::orbits::run_continuation(&load()?, args),
+        Command::Basins(args) => commands::orbits::run_basins(&load()?, args),
         Command::Bench { what } => commands::bench::run(&load()?, what),
         Command::Sweep(args) => commands::sweep::run(load, args),
         Command::FeCheck(args) => commands::fe_check::run(&load()?, args),

@@ -19,6 +19,7 @@
 pub mod faults;
 mod field;
 pub mod limits;
+pub mod orbits;
 pub mod readings;
 pub mod run;
 pub mod scenario;

@@ -9,6 +9,7 @@ pub mod fe_check;
 pub mod geometry;
 pub mod indicators;
 pub mod init;
+pub mod orbits;
 pub mod paper;
 pub mod profile;
 pub mod simulate;

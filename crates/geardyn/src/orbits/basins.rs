@@ -28,6 +28,8 @@
 //! Each start is a sequential computation of its own, so the map is
 //! identical whatever the number of threads.
 
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -70,7 +72,7 @@ impl Default for BasinOptions {
             range_a: (-1.0, 1.0),
             range_b: (-1.0, 1.0),
             max_periods: 2000,
-            capture_tol: 1e-3,
+            capture_tol: 1e-2,
             seed_stride: 10,
             seed_periods: 1500,
             detect_tol: 1e-6,
@@ -145,9 +147,21 @@ pub struct Attractor {
     pub starts: usize,
 }
 
+/// Progress and cancellation of a basin computation.
+#[derive(Clone, Copy, Default)]
+pub struct BasinHooks<'a> {
+    /// Called after each finished start (from worker threads).
+    pub on_start: Option<&'a (dyn Fn() + Sync)>,
+    /// When set, starts not yet begun are skipped (label -3) and the map
+    /// comes back with `complete = false`.
+    pub cancel: Option<&'a AtomicBool>,
+}
+
 /// A basin map.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct BasinMap {
+    /// False when the computation was cancelled (skipped starts have label -3).
+    pub complete: bool,
     /// The parameter value.
     pub parameter: f64,
     /// Cells per side.
@@ -156,7 +170,8 @@ pub struct BasinMap {
     pub a: Vec<f64>,
     /// Coordinate `b` of each row.
     pub b: Vec<f64>,
-    /// Label per cell, row-major (`labels[j * grid + i]` at `(a[i], b[j])`); -1 unresolved.
+    /// Label per cell, row-major (`labels[j * grid + i]` at `(a[i], b[j])`);
+    /// -1 unresolved, -3 skipped (cancelled).
     pub labels: Vec<i32>,
     /// Periods until captured (or `max_periods`).
     pub periods: Vec<u32>,
@@ -182,6 +197,7 @@ struct Free {
 }
 
 fn run_free<F: OrbitFamily>(
+    family: &F,
     sys: &F::System,
     period: f64,
     fo: &FlowOptions,
@@ -193,7 +209,14 @@ fn run_free<F: OrbitFamily>(
     let mut y = y0;
     let mut last = Vec::with_capacity(keep);
     for p in 0..periods {
-        integrate(sys, p as f64 * period, period, 1, fo, &mut y, None, &mut w).ok()?;
+        let t0 = p as f64 * period;
+        if fo.events {
+            integrate(sys, t0, period, 1, fo, &mut y, None, &mut w).ok()?;
+        } else {
+            family
+                .advance_plain(sys, t0, 1, fo.steps_per_period, &mut y)
+                .ok()?;
+        }
         if p + keep >= periods {
             last.push(y.clone());
         }
@@ -273,7 +296,13 @@ fn matches(cat: &[Attractor], a: &Attractor, tol: f64) -> bool {
 ///
 /// # Errors
 /// Invalid settings or parameter.
-pub fn basins<F, A>(family: &F, p: f64, opts: &BasinOptions, basin_ab: A) -> Result<BasinMap>
+pub fn basins<F, A>(
+    family: &F,
+    p: f64,
+    opts: &BasinOptions,
+    basin_ab: A,
+    hooks: BasinHooks<'_>,
+) -> Result<BasinMap>
 where
     F: OrbitFamily,
     A: Fn(&F::System, f64, &[f64]) -> [f64; 2],
@@ -301,7 +330,7 @@ where
     let found: Vec<Option<Attractor>> = seeds
         .par_iter()
         .map(|&c| {
-            let free = run_free::<F>(&sys, period, &fo, start(c), opts.seed_periods, keep)?;
+            let free = run_free(family, &sys, period, &fo, start(c), opts.seed_periods, keep)?;
             refine(family, &sys, period, &fo, &free, opts)
         })
         .collect();
@@ -323,31 +352,37 @@ where
     let runs: Vec<(i32, u32, Option<Free>)> = (0..g * g)
         .into_par_iter()
         .map(|c| {
+            if hooks.cancel.is_some_and(|f| f.load(Ordering::Relaxed)) {
+                return (-3, 0, None);
+            }
+            let done = || {
+                if let Some(f) = hooks.on_start {
+                    f()
+                }
+            };
             let mut w = FlowWork::new(crate::ode::OdeSystem::dim(&sys), sys.switch_count());
             let mut y = start(c);
             let mut last: Vec<Vec<f64>> = Vec::new();
             for per in 0..opts.max_periods {
-                if integrate(
-                    &sys,
-                    per as f64 * period,
-                    period,
-                    1,
-                    &fo,
-                    &mut y,
-                    None,
-                    &mut w,
-                )
-                .is_err()
-                {
+                let t0 = per as f64 * period;
+                let step = if fo.events {
+                    integrate(&sys, t0, period, 1, &fo, &mut y, None, &mut w)
+                } else {
+                    family.advance_plain(&sys, t0, 1, fo.steps_per_period, &mut y)
+                };
+                if step.is_err() {
+                    done();
                     return (-1, per as u32, None);
                 }
                 if let Some(l) = capture(&cat, &y) {
+                    done();
                     return (l as i32, per as u32 + 1, None);
                 }
                 if per + keep >= opts.max_periods {
                     last.push(y.clone());
                 }
             }
+            done();
             (-2, opts.max_periods as u32, Some(Free { last }))
         })
         .collect();
@@ -386,6 +421,7 @@ where
             .collect();
     }
     Ok(BasinMap {
+        complete: !labels.contains(&-3),
         parameter: p,
         grid: g,
         a,

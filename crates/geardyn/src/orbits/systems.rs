@@ -21,9 +21,11 @@
 use std::f64::consts::TAU;
 
 use super::flow::Switching;
-use crate::dynamics::{rk4_points_per_mesh_period, GearDynamics, RelativeDynamics};
+use crate::dynamics::{
+    rk4_points_per_mesh_period, GearDynamics, MeshExcitation, RelativeDynamics, RELATIVE_STATES,
+};
 use crate::error::{Error, Result};
-use crate::ode::OdeSystem;
+use crate::ode::{rk4_step_forced, ForcedSystem, OdeSystem};
 
 /// A one-parameter family of periodically forced systems.
 pub trait OrbitFamily: Sync {
@@ -46,6 +48,30 @@ pub trait OrbitFamily: Sync {
     /// `(a, b)` (the gear: delta \[m\] and its rate \[m/s\]; an oscillator:
     /// `x`, `x'`), the rest at the start state.
     fn basin_start(&self, sys: &Self::System, a: f64, b: f64) -> Vec<f64>;
+
+    /// Advances `y` from `t0` by `periods` forcing periods with plain RK4
+    /// (no event location, no tangent) at `steps` steps per period: the
+    /// integration of the basin starts. The default is
+    /// [`super::flow::integrate`]; a family may give a faster path with the
+    /// same RK4 arithmetic.
+    ///
+    /// # Errors
+    /// [`Error::Numerical`] for a non-finite state.
+    fn advance_plain(
+        &self,
+        sys: &Self::System,
+        t0: f64,
+        periods: usize,
+        steps: usize,
+        y: &mut [f64],
+    ) -> Result<()> {
+        let fo = super::flow::FlowOptions {
+            steps_per_period: steps,
+            events: false,
+        };
+        let mut w = super::flow::FlowWork::new(y.len(), 0);
+        super::flow::integrate(sys, t0, self.period(sys), periods, &fo, y, None, &mut w)
+    }
 }
 
 /// The Duffing oscillator `x'' + 2 zeta x' + x + gamma x^3 = F cos(Omega t)`,
@@ -355,6 +381,18 @@ impl OdeSystem for GearOrbitSystem {
     }
 }
 
+impl ForcedSystem for GearOrbitSystem {
+    type Forcing = MeshExcitation;
+    #[inline(always)]
+    fn forcing(&self, t: f64) -> MeshExcitation {
+        self.sys.model().excitation(t)
+    }
+    #[inline(always)]
+    fn rhs_forced(&self, p: &MeshExcitation, y: &[f64], dy: &mut [f64]) {
+        self.sys.model().eval_relative(p, y, dy);
+    }
+}
+
 impl Switching for GearOrbitSystem {
     fn switch_count(&self) -> usize {
         if self.bhat > 0.0 {
@@ -476,6 +514,37 @@ impl OrbitFamily for GearFamily<'_> {
     }
     fn start_state(&self, sys: &GearOrbitSystem) -> Vec<f64> {
         sys.sys.static_state().to_vec()
+    }
+    /// RK4 on stack arrays with the excitation evaluated twice per step
+    /// ([`rk4_step_forced`]; the same stages as [`super::flow::integrate`]
+    /// without events, up to the rounding of the step times).
+    fn advance_plain(
+        &self,
+        sys: &GearOrbitSystem,
+        t0: f64,
+        periods: usize,
+        steps: usize,
+        y: &mut [f64],
+    ) -> Result<()> {
+        let period = self.period(sys);
+        let h = period / steps as f64;
+        let mut state: [f64; RELATIVE_STATES] = y
+            .try_into()
+            .map_err(|_| Error::invalid("state length", y.len(), "10 reduced states"))?;
+        for p in 0..periods {
+            let mut t = t0 + p as f64 * period;
+            let mut f = sys.forcing(t);
+            for _ in 0..steps {
+                rk4_step_forced(sys, &mut t, &mut state, h, &mut f);
+            }
+            if !state.iter().all(|v| v.is_finite()) {
+                return Err(Error::Numerical(format!(
+                    "the state turned non-finite at t = {t:.6e} (basin integration)"
+                )));
+            }
+        }
+        y.copy_from_slice(&state);
+        Ok(())
     }
     /// The static equilibrium with the relative rotation `D` and its rate
     /// set so that delta and its rate at `t = 0` are `a` \[m\] and `b` \[m/s\].

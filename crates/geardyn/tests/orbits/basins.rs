@@ -20,7 +20,16 @@ fn map(threads: usize) -> geardyn::orbits::BasinMap {
         .num_threads(threads)
         .build()
         .unwrap();
-    pool.install(|| basins(&fam, 4500.0, &opts, |s, t, y| [fam.observe(s, t, y), 0.0]).unwrap())
+    pool.install(|| {
+        basins(
+            &fam,
+            4500.0,
+            &opts,
+            |s, t, y| [fam.observe(s, t, y), 0.0],
+            Default::default(),
+        )
+        .unwrap()
+    })
 }
 
 #[test]

@@ -1,0 +1,682 @@
+//! `geardyn continuation` and `geardyn basins`: periodic orbits of the
+//! scenario's pair by shooting and pseudo-arclength continuation, with
+//! Floquet stability and bifurcation points, and basins of attraction.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::Ordering;
+use std::time::Instant;
+
+use anyhow::{bail, Result};
+use clap::Args;
+use geardyn::analysis::SweepMode;
+use geardyn::orbits::{
+    basins, diagram, BasinHooks, BasinMap, BasinOptions, BifurcationKind, Diagram, Multiplier,
+    StopReason,
+};
+use geardyn_scenario::orbits::{continuation_options, default_basin_window, orbit_family};
+use geardyn_scenario::run::{speed_study, StudyHooks, StudySettings};
+use geardyn_scenario::write_atomic;
+use serde_json::json;
+
+use super::bifurcation::Interrupted;
+use super::study_out::{interrupt_flag, progress_bar};
+use crate::faults::FaultFlags;
+use crate::plot::{Figure, Series, SeriesKind, PALETTE};
+use crate::scenario::Scenario;
+
+/// `geardyn continuation` arguments.
+#[derive(Args, Debug, Clone)]
+pub struct ContinuationArgs {
+    /// Start of the parameter range (the pinion speed [rpm], or the --field value).
+    #[arg(long, default_value_t = 1000.0, allow_hyphen_values = true)]
+    pub from: f64,
+    /// End of the range.
+    #[arg(long, default_value_t = 10000.0, allow_hyphen_values = true)]
+    pub to: f64,
+    /// Continue in this numeric scenario field (dotted path, e.g. dynamics.damping_ratio) at --speed instead of the speed.
+    #[arg(long)]
+    pub field: Option<String>,
+    /// Pinion speed for --field [rpm; default the scenario's solver.speed_rpm].
+    #[arg(long)]
+    pub speed: Option<f64>,
+    /// Levels of branch switching at period doublings (0 none, 1 the period-2 branches, 2 also period 4).
+    #[arg(long, default_value_t = 1)]
+    pub switch_depth: usize,
+    /// RK4 steps per mesh period of the orbit integrations [default 64].
+    #[arg(long)]
+    pub steps_per_mesh: Option<usize>,
+    /// Step of the brute-force up/down sweep drawn under the branches [default: range / 180; 0 skips it].
+    #[arg(long)]
+    pub sweep_step: Option<f64>,
+    /// Output folder: branches.csv, bifurcation_points.csv, summary.json, continuation.png/.svg.
+    #[arg(long, default_value = "continuation")]
+    pub out: PathBuf,
+    /// Faults (added to the scenario's [[fault]] tables); the orbit period is then one pinion revolution.
+    #[command(flatten)]
+    pub faults: FaultFlags,
+}
+
+/// `geardyn basins` arguments.
+#[derive(Args, Debug, Clone)]
+pub struct BasinsArgs {
+    /// Pinion speed [rpm].
+    #[arg(long)]
+    pub speed: f64,
+    /// Cells per side of the grid of initial states.
+    #[arg(long, default_value_t = 200)]
+    pub grid: usize,
+    /// Range of the initial dynamic transmission error delta [um], as LO,HI [default: -b to 2 delta_static + b].
+    #[arg(long, value_delimiter = ',', num_args = 2, allow_hyphen_values = true)]
+    pub delta_um: Option<Vec<f64>>,
+    /// Range of its initial rate [m/s], as LO,HI [default: +-b omega_mesh].
+    #[arg(long, value_delimiter = ',', num_args = 2, allow_hyphen_values = true)]
+    pub rate_m_s: Option<Vec<f64>>,
+    /// Most mesh periods (forcing periods with a fault) per start.
+    #[arg(long, default_value_t = 2000)]
+    pub max_periods: usize,
+    /// RK4 steps per mesh period [default 64].
+    #[arg(long)]
+    pub steps_per_mesh: Option<usize>,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Output folder: basins.csv, attractors.csv, summary.json, basins.png/.svg.
+    #[arg(long, default_value = "basins")]
+    pub out: PathBuf,
+    /// Faults (added to the scenario's [[fault]] tables).
+    #[command(flatten)]
+    pub faults: FaultFlags,
+}
+
+/// The `n` multipliers as `re, im` columns (NaN past the end).
+fn multiplier_cells(mu: &[Multiplier], n: usize) -> String {
+    let mut s = String::new();
+    for i in 0..n {
+        let (re, im) = mu.get(i).map_or((f64::NAN, f64::NAN), |m| (m.re, m.im));
+        let _ = write!(s, ",{re:.10e},{im:.10e}");
+    }
+    s
+}
+
+/// Multipliers written per point (the reduced gear model has 10 states).
+const MULTIPLIER_COLUMNS: usize = 10;
+
+fn stop_name(s: &StopReason) -> String {
+    match s {
+        StopReason::EndOfRange => "end_of_range".into(),
+        StopReason::MaxPoints => "max_points".into(),
+        StopReason::ClosedLoop => "closed_loop".into(),
+        StopReason::StepTooSmall(e) => format!("step_too_small: {e}"),
+    }
+}
+
+/// The multiplier that crosses the unit circle at a bifurcation of `kind`.
+fn critical(kind: BifurcationKind, mu: &[Multiplier]) -> Multiplier {
+    let target = |m: &Multiplier| match kind {
+        BifurcationKind::Fold => (m.re - 1.0).hypot(m.im),
+        BifurcationKind::PeriodDoubling => (m.re + 1.0).hypot(m.im),
+        BifurcationKind::NeimarkSacker => {
+            if m.is_complex() {
+                (m.modulus() - 1.0).abs()
+            } else {
+                f64::INFINITY
+            }
+        }
+    };
+    *mu.iter()
+        .min_by(|a, b| target(a).total_cmp(&target(b)))
+        .unwrap_or(&Multiplier {
+            re: f64::NAN,
+            im: f64::NAN,
+        })
+}
+
+/// branches.csv.
+fn branches_csv(d: &Diagram) -> String {
+    let mut s = String::from(
+        "branch,multiplicity,parent,point,parameter,delta_min_um,delta_max_um,delta_rms_um,stable,unstable_multipliers,max_abs_multiplier,residual,corrector_iterations",
+    );
+    for i in 1..=MULTIPLIER_COLUMNS {
+        let _ = write!(s, ",mu{i}_re,mu{i}_im");
+    }
+    s.push('\n');
+    for (bi, b) in d.branches.iter().enumerate() {
+        let parent = b.parent.map_or(String::new(), |p| p.to_string());
+        for (pi, p) in b.points.iter().enumerate() {
+            let _ = writeln!(
+                s,
+                "{bi},{},{parent},{pi},{:.10e},{:.6},{:.6},{:.6},{},{},{:.10e},{:.3e},{}{}",
+                b.multiplicity,
+                p.parameter,
+                p.observable_min * 1e6,
+                p.observable_max * 1e6,
+                p.observable_rms * 1e6,
+                p.stable,
+                p.tests.unstable,
+                p.multipliers.first().map_or(f64::NAN, |m| m.modulus()),
+                p.residual,
+                p.iterations,
+                multiplier_cells(&p.multipliers, MULTIPLIER_COLUMNS)
+            );
+        }
+    }
+    s
+}
+
+/// bifurcation_points.csv.
+fn bifurcations_csv(d: &Diagram) -> String {
+    let mut s = String::from(
+        "branch,kind,multiplicity,parameter,uncertainty,delta_min_um,delta_max_um,critical_mu_re,critical_mu_im,after_point\n",
+    );
+    for (bi, b) in d.branches.iter().enumerate() {
+        for x in &b.bifurcations {
+            let c = critical(x.kind, &x.point.multipliers);
+            let _ = writeln!(
+                s,
+                "{bi},{},{},{:.10e},{:.3e},{:.6},{:.6},{:.10e},{:.10e},{}",
+                x.kind.name(),
+                x.multiplicity,
+                x.parameter,
+                x.uncertainty,
+                x.point.observable_min * 1e6,
+                x.point.observable_max * 1e6,
+                c.re,
+                c.im,
+                x.after_point
+            );
+        }
+    }
+    s
+}
+
+/// Splits a polyline into dashes (for unstable branches): runs of about
+/// 1.2 % of the axes' diagonal, gaps of 0.8 %, separated by NaN points
+/// (where a line series breaks).
+fn dashed(points: &[(f64, f64)], xr: f64, yr: f64) -> Vec<(f64, f64)> {
+    let (on, off) = (0.012f64, 0.008f64);
+    let mut out = Vec::new();
+    let mut phase = 0.0f64;
+    for w in points.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let len = ((b.0 - a.0) / xr).hypot((b.1 - a.1) / yr);
+        if !(len.is_finite() && len > 0.0) {
+            continue;
+        }
+        let mut s = 0.0;
+        while s < len {
+            let in_dash = phase < on;
+            let left = if in_dash {
+                on - phase
+            } else {
+                on + off - phase
+            };
+            let step = left.min(len - s);
+            let p0 = (a.0 + (b.0 - a.0) * s / len, a.1 + (b.1 - a.1) * s / len);
+            let s1 = s + step;
+            let p1 = (a.0 + (b.0 - a.0) * s1 / len, a.1 + (b.1 - a.1) * s1 / len);
+            if in_dash {
+                out.push(p0);
+                out.push(p1);
+                out.push((f64::NAN, f64::NAN));
+            }
+            phase = (phase + step) % (on + off);
+            s = s1;
+        }
+    }
+    out
+}
+
+/// The diagram over the brute-force points: per branch the largest and the
+/// smallest delta over the orbit, stable solid and unstable dashed.
+fn diagram_figure(d: &Diagram, brute: &[(f64, f64)], label: &str, range: (f64, f64)) -> Figure {
+    let mut fig = Figure::new("Periodic orbits: stable solid, unstable dashed")
+        .x_label(label)
+        .y_label("dynamic transmission error, extremes over the orbit [um]");
+    let all: Vec<(f64, f64)> = d
+        .branches
+        .iter()
+        .flat_map(|b| {
+            b.points.iter().flat_map(|p| {
+                [
+                    (p.parameter, p.observable_max * 1e6),
+                    (p.parameter, p.observable_min * 1e6),
+                ]
+            })
+        })
+        .chain(brute.iter().copied())
+        .filter(|p| p.0.is_finite() && p.1.is_finite())
+        .collect();
+    let yr = all.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max)
+        - all.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
+    let xr = (range.1 - range.0).abs();
+    let yr = if yr > 0.0 { yr } else { 1.0 };
+    for (bi, b) in d.branches.iter().enumerate() {
+        let color = PALETTE[bi % PALETTE.len()];
+        for (which, get) in [
+            (
+                "max",
+                (|p: &geardyn::orbits::BranchPoint| p.observable_max) as fn(&_) -> f64,
+            ),
+            ("min", |p| p.observable_min),
+        ] {
+            // Runs of equal stability (a segment is stable when both its
+            // ends are), each run joined to the next so that the curve has
+            // no gap where the stability changes; unstable runs dashed whole.
+            let mut stable_pts = Vec::new();
+            let mut unstable_pts = Vec::new();
+            let mut run: Vec<(f64, f64)> = Vec::new();
+            let mut run_stable = true;
+            let flush =
+                |run: &mut Vec<(f64, f64)>, stable: bool, sp: &mut Vec<_>, up: &mut Vec<_>| {
+                    if run.len() >= 2 {
+                        if stable {
+                            sp.extend_from_slice(run);
+                            sp.push((f64::NAN, f64::NAN));
+                        } else {
+                            up.extend(dashed(run, xr, yr));
+                        }
+                    }
+                    run.clear();
+                };
+            for w in b.points.windows(2) {
+                let stable = w[0].stable && w[1].stable;
+                if stable != run_stable {
+                    flush(&mut run, run_stable, &mut stable_pts, &mut unstable_pts);
+                    run_stable = stable;
+                }
+                if run.is_empty() {
+                    run.push((w[0].parameter, get(&w[0]) * 1e6));
+                }
+                run.push((w[1].parameter, get(&w[1]) * 1e6));
+            }
+            flush(&mut run, run_stable, &mut stable_pts, &mut unstable_pts);
+            let name = if which == "max" {
+                format!("branch {bi} (period {})", b.multiplicity)
+            } else {
+                String::new()
+            };
+            fig.push(Series::line(name, stable_pts).color(color));
+            fig.push(Series::new(SeriesKind::Line, "", unstable_pts).color(color));
+        }
+    }
+    if !brute.is_empty() {
+        fig.push(
+            Series::points(
+                "brute-force sweep, up and down (extremes of each run)",
+                brute.to_vec(),
+            )
+            .color((90, 90, 90))
+            .size(2),
+        );
+    }
+    for (kind, color, name) in [
+        (BifurcationKind::Fold, (0, 0, 0), "fold"),
+        (
+            BifurcationKind::PeriodDoubling,
+            (214, 39, 40),
+            "period doubling",
+        ),
+        (
+            BifurcationKind::NeimarkSacker,
+            (44, 160, 44),
+            "Neimark-Sacker",
+        ),
+    ] {
+        let pts: Vec<(f64, f64)> = d
+            .branches
+            .iter()
+            .flat_map(|b| b.bifurcations.iter())
+            .filter(|x| x.kind == kind)
+            .map(|x| (x.parameter, x.point.observable_max * 1e6))
+            .collect();
+        if !pts.is_empty() {
+            fig.push(Series::points(name, pts).color(color).size(5));
+        }
+    }
+    fig
+}
+
+/// Runs `geardyn continuation`.
+pub fn run_continuation(scenario: &Scenario, args: &ContinuationArgs) -> Result<()> {
+    let faults = args.faults.faults(scenario)?;
+    let setup = orbit_family(
+        scenario,
+        &faults,
+        args.field.as_deref(),
+        args.speed,
+        (args.from, args.to),
+        args.steps_per_mesh,
+    )?;
+    for w in &setup.warnings {
+        eprintln!("warning: {w}");
+    }
+    if args.switch_depth > 4 {
+        bail!(crate::UsageError(format!(
+            "invalid --switch-depth {}: 0 to 4 levels of period doubling",
+            args.switch_depth
+        )));
+    }
+    let opts = continuation_options(args.from, args.to, args.switch_depth);
+    let start = Instant::now();
+    let d = diagram(&setup.family, args.from, args.to, &opts)?;
+    let elapsed = start.elapsed().as_secs_f64();
+    eprintln!(
+        "continuation: {} branches, {} points, {} bifurcation points in {elapsed:.2} s",
+        d.branches.len(),
+        d.branches.iter().map(|b| b.points.len()).sum::<usize>(),
+        d.branches
+            .iter()
+            .map(|b| b.bifurcations.len())
+            .sum::<usize>()
+    );
+    // The brute-force sweep under the branches.
+    let (lo, hi) = (args.from.min(args.to), args.from.max(args.to));
+    let step = args.sweep_step.unwrap_or((hi - lo) / 180.0);
+    if !(step.is_finite() && step >= 0.0) {
+        bail!(crate::UsageError(format!(
+            "invalid --sweep-step {step}: a non-negative step (0 skips the sweep)"
+        )));
+    }
+    let mut brute = Vec::new();
+    if step > 0.0 {
+        let values = geardyn::studies::speed_grid(lo, hi, step)?;
+        let settings = StudySettings {
+            no_exponent: true,
+            points: Some(20),
+            ..StudySettings::default()
+        };
+        let bar = progress_bar(values.len() * 2, "brute-force sweep");
+        let on = |_: &geardyn::studies::CaseResult| bar.inc(1);
+        let hooks = StudyHooks {
+            on_case: Some(&on),
+            cancel: Some(interrupt_flag()),
+        };
+        let legs = if setup.is_speed {
+            speed_study(
+                scenario,
+                &faults,
+                &values,
+                SweepMode::Continuation,
+                &settings,
+                &hooks,
+            )?
+            .legs
+            .into_iter()
+            .map(|l| l.study)
+            .collect::<Vec<_>>()
+        } else {
+            let path = args.field.clone().unwrap_or_default();
+            let evo = geardyn_scenario::run::Evolution::new(
+                scenario,
+                geardyn_scenario::run::EvolveParam::Field(path),
+                faults.clone(),
+                &values,
+                args.speed.unwrap_or(scenario.solver.speed_rpm),
+            )?;
+            let up = evo
+                .run(&values, SweepMode::Continuation, &settings, &hooks)?
+                .1;
+            let rev: Vec<f64> = values.iter().rev().copied().collect();
+            let down = evo.run(&rev, SweepMode::Continuation, &settings, &hooks)?.1;
+            vec![up, down]
+        };
+        bar.finish_and_clear();
+        if interrupt_flag().load(Ordering::SeqCst) {
+            return Err(Interrupted("interrupted: nothing written".into()).into());
+        }
+        for leg in legs {
+            for c in leg.cases.iter().filter(|c| c.failure.is_none()) {
+                brute.push((c.parameter, c.delta_min_m * 1e6));
+                brute.push((c.parameter, c.delta_max_m * 1e6));
+            }
+        }
+    }
+    write_continuation(
+        &args.out,
+        &d,
+        &brute,
+        &setup.label,
+        (args.from, args.to),
+        elapsed,
+        &setup.warnings,
+    )?;
+    eprintln!("wrote {}", args.out.display());
+    Ok(())
+}
+
+fn write_continuation(
+    out: &Path,
+    d: &Diagram,
+    brute: &[(f64, f64)],
+    label: &str,
+    range: (f64, f64),
+    elapsed: f64,
+    warnings: &[String],
+) -> Result<()> {
+    write_atomic(&out.join("branches.csv"), branches_csv(d).as_bytes())?;
+    write_atomic(
+        &out.join("bifurcation_points.csv"),
+        bifurcations_csv(d).as_bytes(),
+    )?;
+    let summary = json!({
+        "parameter": label,
+        "from": range.0,
+        "to": range.1,
+        "elapsed_s": elapsed,
+        "method": "single shooting on the stroboscopic map (RK4, backlash crossings located), pseudo-arclength continuation, Floquet multipliers",
+        "branches": d.branches.iter().enumerate().map(|(i, b)| json!({
+            "branch": i,
+            "multiplicity": b.multiplicity,
+            "parent": b.parent,
+            "points": b.points.len(),
+            "stop": stop_name(&b.stop),
+        })).collect::<Vec<_>>(),
+        "bifurcation_points": d.branches.iter().enumerate().flat_map(|(i, b)| b.bifurcations.iter().map(move |x| json!({
+            "branch": i,
+            "kind": x.kind.name(),
+            "parameter": x.parameter,
+            "uncertainty": x.uncertainty,
+        }))).collect::<Vec<_>>(),
+        "brute_force_points": brute.len(),
+        "warnings": warnings,
+    });
+    write_atomic(
+        &out.join("summary.json"),
+        serde_json::to_string_pretty(&summary)?.as_bytes(),
+    )?;
+    diagram_figure(d, brute, label, range).save(out.join("continuation"))?;
+    Ok(())
+}
+
+/// The basin map of `args` (the library call alone; also the benchmark's).
+pub fn compute_basins(scenario: &Scenario, args: &BasinsArgs, progress: bool) -> Result<BasinMap> {
+    let faults = args.faults.faults(scenario)?;
+    let setup = orbit_family(
+        scenario,
+        &faults,
+        None,
+        None,
+        (args.speed, args.speed * (1.0 + 1e-9)),
+        args.steps_per_mesh,
+    )?;
+    for w in &setup.warnings {
+        eprintln!("warning: {w}");
+    }
+    let window = default_basin_window(&setup, args.speed)?;
+    let pair =
+        |v: &Option<Vec<f64>>, scale: f64, default: (f64, f64), name: &str| -> Result<(f64, f64)> {
+            match v {
+                None => Ok(default),
+                Some(v) if v.len() == 2 && v[0].is_finite() && v[1].is_finite() && v[1] > v[0] => {
+                    Ok((v[0] * scale, v[1] * scale))
+                }
+                Some(v) => bail!(crate::UsageError(format!(
+                    "invalid --{name} {v:?}: two finite values LO,HI with LO < HI"
+                ))),
+            }
+        };
+    let opts = BasinOptions {
+        grid: args.grid,
+        range_a: pair(&args.delta_um, 1e-6, window[0], "delta-um")?,
+        range_b: pair(&args.rate_m_s, 1.0, window[1], "rate-m-s")?,
+        max_periods: args.max_periods,
+        seed_stride: (args.grid / 20).max(1),
+        ..BasinOptions::default()
+    };
+    opts.validate()?;
+    let bar = progress_bar(args.grid * args.grid, "basins");
+    if !progress {
+        bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+    }
+    let on = || bar.inc(1);
+    let hooks = BasinHooks {
+        on_start: Some(&on),
+        cancel: Some(interrupt_flag()),
+    };
+    let fam = &setup.family;
+    let run = || {
+        basins(
+            fam,
+            args.speed,
+            &opts,
+            |s, t, y| [s.sys.delta(t, y), s.sys.delta_rate(t, y)],
+            hooks,
+        )
+    };
+    let map = match args.threads {
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n.max(1))
+            .build()?
+            .install(run)?,
+        None => run()?,
+    };
+    bar.finish_and_clear();
+    if !map.complete {
+        return Err(Interrupted("interrupted: nothing written".into()).into());
+    }
+    Ok(map)
+}
+
+/// Runs `geardyn basins`.
+pub fn run_basins(scenario: &Scenario, args: &BasinsArgs) -> Result<()> {
+    let start = Instant::now();
+    let map = compute_basins(scenario, args, true)?;
+    let elapsed = start.elapsed().as_secs_f64();
+    let g = map.grid;
+    let mut cells = String::from("i,j,delta_um,rate_m_s,attractor,periods\n");
+    for j in 0..g {
+        for i in 0..g {
+            let k = j * g + i;
+            let _ = writeln!(
+                cells,
+                "{i},{j},{:.6},{:.6e},{},{}",
+                map.a[i] * 1e6,
+                map.b[j],
+                map.labels[k],
+                map.periods[k]
+            );
+        }
+    }
+    let mut atts = String::from(
+        "attractor,period_mesh_periods,starts,fraction,max_abs_multiplier,delta_min_um,delta_max_um,section_delta_um,section_rate_m_s\n",
+    );
+    let n = (g * g) as f64;
+    for a in &map.attractors {
+        let join = |f: &dyn Fn(&[f64; 2]) -> f64| {
+            a.points_ab
+                .iter()
+                .map(|p| format!("{:.6}", f(p)))
+                .collect::<Vec<_>>()
+                .join(";")
+        };
+        let _ = writeln!(
+            atts,
+            "{},{},{},{:.6},{:.8},{:.6},{:.6},{},{}",
+            a.label,
+            a.multiplicity,
+            a.starts,
+            a.starts as f64 / n,
+            a.spectral_radius,
+            a.observable_range[0] * 1e6,
+            a.observable_range[1] * 1e6,
+            join(&|p| p[0] * 1e6),
+            join(&|p| p[1])
+        );
+    }
+    let unresolved = map.labels.iter().filter(|&&l| l < 0).count();
+    let out = &args.out;
+    write_atomic(&out.join("basins.csv"), cells.as_bytes())?;
+    write_atomic(&out.join("attractors.csv"), atts.as_bytes())?;
+    let summary = json!({
+        "speed_rpm": args.speed,
+        "grid": g,
+        "delta_um": [map.a[0] * 1e6, map.a[g - 1] * 1e6],
+        "rate_m_s": [map.b[0], map.b[g - 1]],
+        "attractors": map.attractors.len(),
+        "unresolved": unresolved,
+        "elapsed_s": elapsed,
+        "threads": rayon::current_num_threads(),
+    });
+    write_atomic(
+        &out.join("summary.json"),
+        serde_json::to_string_pretty(&summary)?.as_bytes(),
+    )?;
+    basin_figure(&map, args.speed).save(out.join("basins"))?;
+    eprintln!(
+        "basins: {} attractors, {unresolved} unresolved starts of {} in {elapsed:.1} s\nwrote {}",
+        map.attractors.len(),
+        g * g,
+        out.display()
+    );
+    Ok(())
+}
+
+fn basin_figure(map: &BasinMap, rpm: f64) -> Figure {
+    let g = map.grid;
+    let mut fig = Figure::new(format!("Basins of attraction at {rpm} rpm"))
+        .x_label("initial dynamic transmission error delta [um]")
+        .y_label("initial delta rate [m/s]")
+        .size(1000, 800)
+        .x_range(map.a[0] * 1e6, map.a[g - 1] * 1e6)
+        .y_range(map.b[0], map.b[g - 1]);
+    let px = (700 / g.max(1)).clamp(1, 6) as u32;
+    for (li, a) in map.attractors.iter().enumerate() {
+        let pts: Vec<(f64, f64)> = (0..g * g)
+            .filter(|&k| map.labels[k] == li as i32)
+            .map(|k| (map.a[k % g] * 1e6, map.b[k / g]))
+            .collect();
+        fig.push(
+            Series::points(
+                format!(
+                    "attractor {li}: period {}, delta {:.1}..{:.1} um ({} starts)",
+                    a.multiplicity,
+                    a.observable_range[0] * 1e6,
+                    a.observable_range[1] * 1e6,
+                    a.starts
+                ),
+                pts,
+            )
+            .color(PALETTE[li % PALETTE.len()])
+            .size(px),
+        );
+    }
+    let rest: Vec<(f64, f64)> = (0..g * g)
+        .filter(|&k| map.labels[k] < 0)
+        .map(|k| (map.a[k % g] * 1e6, map.b[k / g]))
+        .collect();
+    if !rest.is_empty() {
+        fig.push(Series::points("unresolved", rest).color((0, 0, 0)).size(px));
+    }
+    let sec: Vec<(f64, f64)> = map
+        .attractors
+        .iter()
+        .flat_map(|a| a.points_ab.iter().map(|p| (p[0] * 1e6, p[1])))
+        .collect();
+    fig.push(
+        Series::points("attractors' section points", sec)
+            .color((255, 255, 255))
+            .size(6),
+    );
+    fig
+}
