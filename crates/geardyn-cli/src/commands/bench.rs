@@ -25,6 +25,10 @@ pub enum BenchWhat {
     Bifurcation(BenchArgs),
     /// The sweep engine: 1 against 2 threads, overhead per point, store size per point.
     Sweep(super::bench_sweep::BenchSweepArgs),
+    /// Periodic-orbit continuation (default 1000..10000 rpm, target 30 s) beside the brute-force up/down sweep.
+    Continuation(super::orbits::BenchContinuationArgs),
+    /// A basin map (default 200 x 200 at 4500 rpm, target 60 s).
+    Basins(super::orbits::BenchBasinsArgs),
 }
 
 /// `geardyn bench bifurcation` arguments.
@@ -76,6 +80,8 @@ pub fn run(scenario: &Scenario, what: &BenchWhat) -> Result<()> {
     let args = match what {
         BenchWhat::Bifurcation(a) => a,
         BenchWhat::Sweep(a) => return super::bench_sweep::run(scenario, a),
+        BenchWhat::Continuation(a) => return super::orbits::bench_continuation(scenario, a),
+        BenchWhat::Basins(a) => return super::orbits::bench_basins(scenario, a),
     };
     let speeds = speed_grid(args.from, args.to, args.step)?;
     let (model, _) = scenario_model(scenario, &[], speeds[0])?;

@@ -34,7 +34,7 @@ pub struct ContinuationArgs {
     /// End of the range.
     #[arg(long, default_value_t = 10000.0, allow_hyphen_values = true)]
     pub to: f64,
-    /// Continue in this numeric scenario field (dotted path, e.g. dynamics.damping_ratio) at --speed instead of the speed.
+    /// Continue in this numeric scenario field (dotted path, e.g. dynamics.mesh_damping_ratio) at --speed instead of the speed.
     #[arg(long)]
     pub field: Option<String>,
     /// Pinion speed for --field [rpm; default the scenario's solver.speed_rpm].
@@ -679,4 +679,168 @@ fn basin_figure(map: &BasinMap, rpm: f64) -> Figure {
             .size(6),
     );
     fig
+}
+
+/// `geardyn bench continuation` arguments.
+#[derive(Args, Debug, Clone)]
+pub struct BenchContinuationArgs {
+    /// First speed [rpm].
+    #[arg(long, default_value_t = 1000.0)]
+    pub from: f64,
+    /// Last speed [rpm].
+    #[arg(long, default_value_t = 10000.0)]
+    pub to: f64,
+    /// Step of the brute-force up/down sweep timed beside it [rpm] (0 skips it).
+    #[arg(long, default_value_t = 10.0)]
+    pub sweep_step: f64,
+}
+
+/// `geardyn bench basins` arguments.
+#[derive(Args, Debug, Clone)]
+pub struct BenchBasinsArgs {
+    /// Pinion speed [rpm] (4500: between the folds, two stable orbits).
+    #[arg(long, default_value_t = 4500.0)]
+    pub speed: f64,
+    /// Cells per side.
+    #[arg(long, default_value_t = 200)]
+    pub grid: usize,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+}
+
+/// CPU time of this process so far [s] (Linux `/proc/self/stat`, user + system).
+fn cpu_seconds() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/self/stat").ok()?;
+    let rest = s.rsplit_once(')')?.1;
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let ticks: f64 = f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?;
+    Some(ticks / 100.0)
+}
+
+/// The 1-minute load average (Linux `/proc/loadavg`).
+fn load_average() -> Option<f64> {
+    std::fs::read_to_string("/proc/loadavg")
+        .ok()?
+        .split_whitespace()
+        .next()?
+        .parse()
+        .ok()
+}
+
+/// Times the continuation (library call only) and the brute-force up/down
+/// sweep over the same range.
+pub fn bench_continuation(scenario: &Scenario, args: &BenchContinuationArgs) -> Result<()> {
+    let setup = orbit_family(scenario, &[], None, None, (args.from, args.to), None)?;
+    let opts = continuation_options(args.from, args.to, 1);
+    let (c0, t0) = (cpu_seconds(), Instant::now());
+    let d = diagram(&setup.family, args.from, args.to, &opts)?;
+    let wall = t0.elapsed().as_secs_f64();
+    let cpu = cpu_seconds().zip(c0).map(|(a, b)| a - b);
+    let points: usize = d.branches.iter().map(|b| b.points.len()).sum();
+    let mut sweep_wall = None;
+    if args.sweep_step > 0.0 {
+        let values = geardyn::studies::speed_grid(args.from, args.to, args.sweep_step)?;
+        let settings = StudySettings {
+            no_exponent: true,
+            ..StudySettings::default()
+        };
+        let t1 = Instant::now();
+        speed_study(
+            scenario,
+            &[],
+            &values,
+            SweepMode::Continuation,
+            &settings,
+            &StudyHooks {
+                on_case: None,
+                cancel: None,
+            },
+        )?;
+        sweep_wall = Some(t1.elapsed().as_secs_f64());
+    }
+    let folds: Vec<f64> = d
+        .branches
+        .iter()
+        .flat_map(|b| b.bifurcations.iter())
+        .filter(|b| b.kind == BifurcationKind::Fold)
+        .map(|b| b.parameter)
+        .collect();
+    eprintln!(
+        "continuation {}..{} rpm: {} branches, {points} points, folds {folds:.2?} rpm in {wall:.2} s wall ({} s CPU; target 30 s), load average {:.1}",
+        args.from,
+        args.to,
+        d.branches.len(),
+        cpu.map_or("?".into(), |c| format!("{c:.2}")),
+        load_average().unwrap_or(f64::NAN)
+    );
+    if let Some(s) = sweep_wall {
+        eprintln!(
+            "brute-force up/down sweep at {} rpm steps (600 transient mesh periods, 200 points, no exponent): {s:.1} s, {:.1} x the continuation",
+            args.sweep_step,
+            s / wall
+        );
+    }
+    let out = json!({
+        "bench": "continuation",
+        "from_rpm": args.from,
+        "to_rpm": args.to,
+        "wall_s": wall,
+        "cpu_s": cpu,
+        "points": points,
+        "branches": d.branches.len(),
+        "folds_rpm": folds,
+        "target_s": 30.0,
+        "brute_force_sweep_s": sweep_wall,
+        "brute_force_step_rpm": args.sweep_step,
+        "load_average": load_average(),
+        "threads": 1,
+    });
+    println!("{}", serde_json::to_string_pretty(&out)?);
+    Ok(())
+}
+
+/// Times a basin map (the library call only).
+pub fn bench_basins(scenario: &Scenario, args: &BenchBasinsArgs) -> Result<()> {
+    let b = BasinsArgs {
+        speed: args.speed,
+        grid: args.grid,
+        delta_um: None,
+        rate_m_s: None,
+        max_periods: 2000,
+        steps_per_mesh: None,
+        threads: args.threads,
+        out: PathBuf::new(),
+        faults: FaultFlags::default(),
+    };
+    let (c0, t0) = (cpu_seconds(), Instant::now());
+    let map = compute_basins(scenario, &b, false)?;
+    let wall = t0.elapsed().as_secs_f64();
+    let cpu = cpu_seconds().zip(c0).map(|(a, b)| a - b);
+    let threads = args.threads.unwrap_or_else(rayon::current_num_threads);
+    let periods: u64 = map.periods.iter().map(|&p| p as u64).sum();
+    eprintln!(
+        "basins {} x {} at {} rpm: {} attractors, {:.0} mesh periods per start on average, {wall:.1} s wall ({} s CPU, {threads} threads; target 60 s), load average {:.1}",
+        args.grid,
+        args.grid,
+        args.speed,
+        map.attractors.len(),
+        periods as f64 / (args.grid * args.grid) as f64,
+        cpu.map_or("?".into(), |c| format!("{c:.1}")),
+        load_average().unwrap_or(f64::NAN)
+    );
+    let out = json!({
+        "bench": "basins",
+        "speed_rpm": args.speed,
+        "grid": args.grid,
+        "wall_s": wall,
+        "cpu_s": cpu,
+        "threads": threads,
+        "attractors": map.attractors.len(),
+        "mean_periods_per_start": periods as f64 / (args.grid * args.grid) as f64,
+        "target_s": 60.0,
+        "load_average": load_average(),
+    });
+    println!("{}", serde_json::to_string_pretty(&out)?);
+    Ok(())
 }

@@ -16,7 +16,10 @@
 //!    order, so the catalogue does not depend on the thread count.
 //! 2. Labels. Every start is integrated in parallel against the frozen
 //!    catalogue: after each period its section point is compared with the
-//!    attractors' points, and within `capture_tol (1 + |x|)` of one of them
+//!    attractors' points, and within `capture_tol` of one of them (absolute,
+//!    in the state's units: the half backlash for the gear; relative to the
+//!    state's size it would be loose, the static deflections of the bearings
+//!    being tens of b)
 //!    the start is labelled with it (a stable orbit's neighbourhood of that
 //!    size lies in its basin when `capture_tol` is small against the
 //!    distance to its unstable neighbours). A start still free after
@@ -49,7 +52,8 @@ pub struct BasinOptions {
     pub range_b: (f64, f64),
     /// Most forcing periods per start.
     pub max_periods: usize,
-    /// Capture radius (relative) around an attractor's section points.
+    /// Capture radius around an attractor's section points (absolute, in the
+    /// state's units). Default 1e-2 (for the gear 1 % of the half backlash).
     pub capture_tol: f64,
     /// Every `seed_stride`-th start seeds the catalogue.
     pub seed_stride: usize,
@@ -343,11 +347,8 @@ where
 
     // 2. Every start against the frozen catalogue.
     let capture = |cat: &[Attractor], y: &[f64]| -> Option<usize> {
-        cat.iter().position(|c| {
-            c.points
-                .iter()
-                .any(|q| dist(y, q) < opts.capture_tol * (1.0 + norm(q)))
-        })
+        cat.iter()
+            .position(|c| c.points.iter().any(|q| dist(y, q) < opts.capture_tol))
     };
     let runs: Vec<(i32, u32, Option<Free>)> = (0..g * g)
         .into_par_iter()

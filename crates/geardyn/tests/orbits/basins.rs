@@ -5,7 +5,7 @@ use geardyn::orbits::{basins, BasinOptions, GearFamily, OrbitFamily};
 #[path = "../studies/common.rs"]
 mod common;
 
-fn map(threads: usize) -> geardyn::orbits::BasinMap {
+fn map(threads: usize, capture_tol: f64) -> geardyn::orbits::BasinMap {
     // 4500 rpm lies between the folds (4129 and 5004 rpm): the contact
     // orbit and the impacting orbit are both stable there.
     let fam = GearFamily::speed(common::seed_model(4500.0), 1);
@@ -14,6 +14,7 @@ fn map(threads: usize) -> geardyn::orbits::BasinMap {
         range_a: (-20e-6, 100e-6),
         range_b: (-0.4, 0.4),
         seed_stride: 4,
+        capture_tol,
         ..BasinOptions::default()
     };
     let pool = rayon::ThreadPoolBuilder::new()
@@ -34,7 +35,7 @@ fn map(threads: usize) -> geardyn::orbits::BasinMap {
 
 #[test]
 fn two_coexisting_orbits_share_the_plane_whatever_the_threads() {
-    let m = map(2);
+    let m = map(2, 1e-2);
     for a in &m.attractors {
         println!(
             "attractor {} k {} delta {:?} starts {} |mu| {}",
@@ -53,5 +54,7 @@ fn two_coexisting_orbits_share_the_plane_whatever_the_threads() {
     mins.sort_by(f64::total_cmp);
     assert!(mins[0] < 40e-6 && mins[1] > 40e-6, "{mins:?}");
     assert_eq!(unresolved, 0);
-    assert_eq!(m.labels, map(1).labels);
+    assert_eq!(m.labels, map(1, 1e-2).labels);
+    // The capture radius is small enough: ten times smaller changes no label.
+    assert_eq!(m.labels, map(2, 1e-3).labels);
 }
