@@ -285,6 +285,7 @@ fn crossing<S: Switching + ?Sized>(
 ///
 /// # Errors
 /// [`Error::Numerical`] when the state turns non-finite.
+#[allow(clippy::too_many_arguments)]
 pub fn integrate<S: Switching + ?Sized>(
     sys: &S,
     t0: f64,

@@ -77,6 +77,7 @@ impl PeriodicOrbit {
 ///
 /// # Errors
 /// [`Error::Numerical`] for a non-finite state.
+#[allow(clippy::too_many_arguments)]
 pub fn map<S: OdeSystem + Switching + ?Sized>(
     sys: &S,
     t0: f64,

@@ -2,8 +2,7 @@
 
 use geardyn::orbits::{basins, BasinOptions, GearFamily, OrbitFamily};
 
-#[path = "../studies/common.rs"]
-mod common;
+use super::common;
 
 fn map(threads: usize, capture_tol: f64) -> geardyn::orbits::BasinMap {
     // 4500 rpm lies between the folds (4129 and 5004 rpm): the contact

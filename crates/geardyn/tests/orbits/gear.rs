@@ -10,8 +10,7 @@ use geardyn::orbits::{
 };
 use geardyn::studies::{run_case, speed_bifurcation_up_down, Hooks, StudyParams, UpDownStudy};
 
-#[path = "../studies/common.rs"]
-mod common;
+use super::common;
 
 /// The healthy pair's diagram from 1000 to 10000 rpm (computed once).
 fn full_diagram() -> &'static Diagram {
