@@ -24,6 +24,7 @@ pub mod faults;
 mod field;
 pub mod heldout;
 pub mod limits;
+pub mod orbits;
 pub mod readings;
 pub mod recording;
 pub mod run;

@@ -30,6 +30,10 @@ pub enum BenchWhat {
     Diagnose(super::bench_diagnose::BenchDiagnoseArgs),
     /// The held-out evaluation of the diagnosis: detection, false alarms and severity error per SNR.
     Heldout(super::bench_diagnose::HeldoutArgs),
+    /// Periodic-orbit continuation (default 1000..10000 rpm, target 30 s) beside the brute-force up/down sweep.
+    Continuation(super::orbits::BenchContinuationArgs),
+    /// A basin map (default 200 x 200 at 4500 rpm, target 60 s).
+    Basins(super::orbits::BenchBasinsArgs),
 }
 
 /// `geardyn bench bifurcation` arguments.
@@ -132,6 +136,8 @@ pub fn run(scenario: &Scenario, what: &BenchWhat) -> Result<()> {
         BenchWhat::Sweep(a) => return super::bench_sweep::run(scenario, a),
         BenchWhat::Diagnose(a) => return super::bench_diagnose::run(scenario, a),
         BenchWhat::Heldout(a) => return super::bench_diagnose::heldout(scenario, a),
+        BenchWhat::Continuation(a) => return super::orbits::bench_continuation(scenario, a),
+        BenchWhat::Basins(a) => return super::orbits::bench_basins(scenario, a),
     };
     let speeds = speed_grid(args.from, args.to, args.step)?;
     let (model, _) = scenario_model(scenario, &[], speeds[0])?;
