@@ -67,6 +67,8 @@ pub struct GearLanes<'a> {
     lanes: usize,
     tables: [&'a [[f64; 2]]; LANES],
     samples_f64: F64x4,
+    /// The last index of each lane's table, `len - 1`, as a float.
+    last_index: F64x4,
     rev_rate: F64x4,
     mesh_angle_per_rev: F64x4,
     te_phase: F64x4,
@@ -118,6 +120,7 @@ impl<'a> GearLanes<'a> {
             lanes: models.len(),
             tables: std::array::from_fn(|l| c[l].table),
             samples_f64: v(&|l| c[l].samples_f64),
+            last_index: v(&|l| (c[l].table.len() - 1) as f64),
             rev_rate: v(&|l| c[l].rev_rate),
             mesh_angle_per_rev: v(&|l| c[l].mesh_angle_per_rev),
             te_phase: v(&|l| c[l].te_phase),
@@ -158,15 +161,21 @@ impl<'a> GearLanes<'a> {
         let f = r - ((r - half + round) - round);
         let frac = f.ge_select(one, f - one, f);
         let s = frac * self.samples_f64;
-        let bits = (s - half + round).to_bits();
-        let (mut i_f, mut k, mut slope) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+        let rounded = s - half + round;
+        let bits = rounded.to_bits();
+        // The index as a float in the lanes: `rounded - 1.5 * 2^52` is the
+        // integer the low mantissa bits hold, exactly (an integer below
+        // 2^52), and the clamp to the table's last index is a select, so
+        // `i_f` is the scalar path's `i as f64` without four conversions.
+        let whole = rounded - round;
+        let i_f = whole.gt_select(self.last_index, self.last_index, whole);
+        let (mut k, mut slope) = ([0.0; LANES], [0.0; LANES]);
         for l in 0..LANES {
             let t = self.tables[l];
             let i = (bits[l] as u32 as usize).min(t.len() - 1);
-            i_f[l] = i as f64;
             [k[l], slope[l]] = t[i];
         }
-        let w = s - F64x4(i_f);
+        let w = s - i_f;
         let kappa = F64x4(k) + w * F64x4(slope);
         let (sn, cs) = sin_cos(self.mesh_angle_per_rev * frac + self.te_phase);
         LaneExcitation {
@@ -558,15 +567,17 @@ fn sin_cos(x: F64x4) -> (F64x4, F64x4) {
         + z * z * (c(C1) + z * (c(C2) + z * (c(C3) + z * (c(C4) + z * (c(C5) + z * c(C6))))));
     // Quadrant q: (s, c), (c, -s), (-s, -c), (-c, s): swap on bit 0, the
     // sine negated on bit 1, the cosine on bit 1 of q + 1.
+    // On the bit patterns, with no branch, so that the lanes stay in one
+    // register: the swap is a blend by the mask of bit 0, the negation a
+    // flip of the sign bit (what `-a` does), by bit 1 moved to bit 63.
+    let (sb, cb) = (s.to_bits(), co.to_bits());
     let (mut so, mut cout) = ([0.0; LANES], [0.0; LANES]);
     for l in 0..LANES {
-        let (a, b) = if q[l] & 1 == 0 {
-            (s.0[l], co.0[l])
-        } else {
-            (co.0[l], s.0[l])
-        };
-        so[l] = if q[l] & 2 == 0 { a } else { -a };
-        cout[l] = if (q[l] + 1) & 2 == 0 { b } else { -b };
+        let swap = (q[l] & 1).wrapping_neg();
+        let a = (sb[l] & !swap) | (cb[l] & swap);
+        let b = (cb[l] & !swap) | (sb[l] & swap);
+        so[l] = f64::from_bits(a ^ ((q[l] & 2) << 62));
+        cout[l] = f64::from_bits(b ^ ((q[l].wrapping_add(1) & 2) << 62));
     }
     (F64x4(so), F64x4(cout))
 }
