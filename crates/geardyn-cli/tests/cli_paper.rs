@@ -250,6 +250,28 @@ fn the_tiny_report_is_complete_and_consistent() {
     let claims = j["claims"].as_array().unwrap();
     let ids: Vec<&str> = claims.iter().map(|c| c["id"].as_str().unwrap()).collect();
     assert_eq!(ids, IDS.to_vec());
+    // S3 names the three candidate reference areas of the crack percentage:
+    // B h_c / sin(nu), B h_c and 2 B h_c, so at the crack angle 60 deg the
+    // half-section is sin(60 deg) of the centre-line area and the root
+    // section twice the half-section (to the printed mm^2).
+    let s3 = claims[3]["note"].as_str().unwrap();
+    let area = |name: &str| -> f64 {
+        let at = s3
+            .find(&format!(" mm^2 ({name}"))
+            .unwrap_or_else(|| panic!("{name} in {s3}"));
+        s3[..at].rsplit(' ').next().unwrap().parse().unwrap()
+    };
+    let (centre, half, root) = (
+        area("centre_line"),
+        area("half_section"),
+        area("root_section"),
+    );
+    assert!(
+        (half / centre - 60f64.to_radians().sin()).abs() < 2e-3,
+        "{s3}"
+    );
+    assert!((root / half - 2.0).abs() < 2e-3, "{s3}");
+    assert!(s3.contains("this run uses centre_line"), "{s3}");
     for c in claims {
         let v = c["verdict"].as_str().unwrap();
         assert!(

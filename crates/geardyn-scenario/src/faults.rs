@@ -354,6 +354,17 @@ pub struct SeverityModel {
 }
 
 impl SeverityModel {
+    /// The bound of the severity in field units (crack percentage [%],
+    /// spall length [mm]): [`FaultGrowth::max_severity`]. A crack is valid
+    /// below it, a spall up to it.
+    pub fn max_severity(&self) -> f64 {
+        let m = self.growth.max_severity(&self.pair);
+        match self.kind {
+            Growing::Crack => m,
+            Growing::Spall => m * 1e3,
+        }
+    }
+
     /// The growing fault of `kind` for `scenario` with `faults` (its own
     /// and the flags').
     pub fn new(

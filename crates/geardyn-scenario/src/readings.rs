@@ -98,11 +98,29 @@ pub fn readings(scenario: &Scenario) -> anyhow::Result<Vec<Reading>> {
     let damping_acts = other("dynamics.mesh_damping_acts", "in_contact", "always")?;
     let hertz_line = other("stiffness.hertz_contact_line", "axial", "inclined")?;
     let crack_ref = scenario.field("faults.crack_percentage_reference")?;
+    // The reference area of each choice for this pair, and the percentage
+    // at which the Case 6 shape (the fine sweep's and the evolution's)
+    // leaves the tooth under it.
+    let pair = scenario.gear_pair()?;
+    let geardyn::faults::FaultGrowth::CrackPercentage(case6) =
+        geardyn::faults::FaultGrowth::paper_crack()
+    else {
+        unreachable!("the paper's crack growth is a crack")
+    };
     let crack_reading = |name: &str, value: &str, area: &str| -> Option<Reading> {
+        let reference = match value {
+            "half_section" => geardyn::faults::CrackReference::HalfSection,
+            _ => geardyn::faults::CrackReference::RootSection,
+        };
+        let c = case6.clone().with_reference(reference);
         (crack_ref.as_str() != Some(value)).then(|| Reading {
             name: name.into(),
             notes: "Faults: the crack percentages of Table 2 point to a reference area of about 680 mm^2",
-            description: format!("the crack percentage referred to {area}"),
+            description: format!(
+                "the crack percentage referred to {area}: {:.0} mm^2 for this pair (Case 6's shape leaves the tooth at {:.1} %; larger percentages are left out)",
+                c.areas(&pair).1 * 1e6,
+                c.max_percentage(&pair)
+            ),
             changes: vec![(
                 "faults.crack_percentage_reference".into(),
                 toml::Value::String(value.into()),

@@ -105,7 +105,18 @@ pub fn fault_model<'a>(
     };
     let sev = SeverityModel::new(scenario, scenario_faults(scenario)?, growing)?;
     let named: Vec<f64> = sev.named_severities().iter().map(|(v, _)| *v).collect();
-    let severities = kind.severities(&[]);
+    // A crack percentage its shape cannot take under the scenario's
+    // reference area (the tip would leave the tooth: the root section's
+    // 2 B h_c puts 78 % past it) is left out of the sweep.
+    let cap = match growing {
+        Growing::Crack => sev.max_severity(),
+        Growing::Spall => f64::INFINITY,
+    };
+    let severities: Vec<f64> = kind
+        .severities(&[])
+        .into_iter()
+        .filter(|v| *v < cap)
+        .collect();
     for &v in &severities {
         sev.check(v)?;
     }

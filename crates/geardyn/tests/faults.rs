@@ -4,8 +4,8 @@
 //! crack percentage, and input checks.
 
 use geardyn::faults::{
-    paper_crack_cases, paper_spall, Crack, CrackProfile, Fault, FaultGrowth, FaultedMesh, Spall,
-    StiffnessReduction,
+    paper_crack_cases, paper_spall, Crack, CrackProfile, CrackReference, Fault, FaultGrowth,
+    FaultedMesh, Spall, StiffnessReduction,
 };
 use geardyn::geometry::{GearPair, Which};
 use geardyn::profile::ToothProfile;
@@ -546,6 +546,40 @@ fn a_crack_grown_to_a_percentage_has_the_closed_form_depth() {
         field_of(case4.with_percentage(&pair, -1.0, "crack_pct").unwrap_err()),
         "crack_pct"
     );
+}
+
+#[test]
+fn the_largest_crack_percentage_is_where_validation_starts_to_refuse() {
+    // Crack::max_percentage (the depth limit scaled linearly) against the
+    // validation of the grown crack (a second method: the tip position),
+    // under each reference area; the three limits scale as the areas do
+    // (B h_c / sin nu, B h_c, 2 B h_c).
+    let pair = GearPair::seed_paper();
+    let (_, case6) = paper_crack_cases(0).remove(5);
+    let mut limits = Vec::new();
+    for r in [
+        CrackReference::CentreLine,
+        CrackReference::HalfSection,
+        CrackReference::RootSection,
+    ] {
+        let c = case6.clone().with_reference(r);
+        let max = c.max_percentage(&pair);
+        assert!(
+            c.with_percentage(&pair, max * (1.0 - 1e-9), "p").is_ok(),
+            "{r:?} {max}"
+        );
+        let err = c
+            .with_percentage(&pair, max * (1.0 + 1e-6), "p")
+            .unwrap_err();
+        assert_eq!(field_of(err), "p.q_mm");
+        limits.push(max);
+    }
+    let sin_nu = case6.angle.sin();
+    assert!((limits[1] / limits[0] - 1.0 / sin_nu).abs() < 1e-12);
+    assert!((limits[2] / limits[1] - 0.5).abs() < 1e-12);
+    // No shape to scale: no limit.
+    let (_, case1) = paper_crack_cases(0).remove(0);
+    assert_eq!(case1.max_percentage(&pair), f64::INFINITY);
 }
 
 #[test]

@@ -24,7 +24,7 @@ use std::path::Path;
 use anyhow::Result;
 use geardyn::faults::{
     crack_cases_study, crack_percentage_sweep, paper_spall, spall_studies, Crack, Fault,
-    FaultStudy, Spall,
+    FaultGrowth, FaultStudy, Spall,
 };
 use geardyn::geometry::{GearPair, Which};
 use geardyn::profile::ToothProfile;
@@ -55,7 +55,20 @@ pub fn run(scenario: &Scenario, kind: StudyKind, out: &Path) -> Result<()> {
     let model = MeshModel::new(&pair, &params)?;
     let studies = match kind {
         StudyKind::Crack => {
-            let percentages: Vec<f64> = (0..=39).map(|i| 2.0 * i as f64).collect();
+            // 0 to 78 % in steps of 2 (Table 2's range), below the
+            // percentage at which the Case 6 shape leaves the tooth under
+            // the scenario's reference area (the root section reaches it
+            // near 74 %).
+            let FaultGrowth::CrackPercentage(case6) = FaultGrowth::paper_crack() else {
+                unreachable!("the paper's crack growth is a crack")
+            };
+            let limit = case6
+                .with_reference(scenario.fault_settings.crack_percentage_reference)
+                .max_percentage(&pair);
+            let percentages: Vec<f64> = (0..=39)
+                .map(|i| 2.0 * i as f64)
+                .filter(|p| *p < limit)
+                .collect();
             vec![
                 crack_cases_study(
                     &pair,

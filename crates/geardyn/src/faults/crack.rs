@@ -323,6 +323,22 @@ impl Crack {
         Ok(c)
     }
 
+    /// The largest crack percentage this crack's shape can take
+    /// ([`Crack::with_percentage`]) with its deepest tip inside the tooth:
+    /// the percentage is linear in the depth scale, so it is
+    /// `p q_max / q`, with `q` the shape's deepest depth and `q_max` the
+    /// depth at which a tip at the angle `nu` leaves the tooth (the limit
+    /// [`Crack::validate`] applies). Infinite for a crack of zero depth
+    /// (no shape to scale). Percentages strictly below it are valid.
+    pub fn max_percentage(&self, pair: &GearPair) -> f64 {
+        let q = self.profile.max_depth();
+        if q <= 0.0 {
+            return f64::INFINITY;
+        }
+        let profile = ToothProfile::new(pair, self.gear);
+        self.percentage(pair) * max_depth(&profile, self.angle) / q
+    }
+
     /// (cracked area, reference area) \[m^2\] of [`Crack::percentage`].
     pub fn areas(&self, pair: &GearPair) -> (f64, f64) {
         let b = pair.gear_geometry(self.gear).face_width;

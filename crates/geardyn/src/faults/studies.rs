@@ -206,6 +206,17 @@ impl FaultGrowth {
         FaultGrowth::SpallLength(paper_spall(pair))
     }
 
+    /// The bound of this growth's severity (percentage [%] or length
+    /// \[m\]): a crack's [`Crack::max_percentage`] (valid below it: the
+    /// tip leaves the tooth there), a spall's common face width (valid up
+    /// to it).
+    pub fn max_severity(&self, pair: &GearPair) -> f64 {
+        match self {
+            FaultGrowth::CrackPercentage(c) => c.max_percentage(pair),
+            FaultGrowth::SpallLength(_) => pair.common_face_width,
+        }
+    }
+
     /// The fault at `severity` (percentage [%] or length \[m\]); `field`
     /// names the severity in errors.
     ///

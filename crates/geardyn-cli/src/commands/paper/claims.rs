@@ -440,6 +440,52 @@ fn rho_text(r: Option<f64>) -> String {
 }
 
 /// Decides every claim.
+/// S3's note: the reference area the paper's percentages imply (each
+/// case's cracked area over its percentage, averaged over the cases) beside
+/// the three candidate areas of this pair (`CrackReference`), in mm^2.
+fn crack_reference_note(r: &Results, paper: &[f64]) -> String {
+    use geardyn::faults::{Crack, CrackReference, Fault};
+    let cracks: Vec<&Crack> = r
+        .crack_cases
+        .cases
+        .iter()
+        .skip(1)
+        .filter_map(|c| match c.faults.first() {
+            Some(Fault::Crack(k)) => Some(k),
+            _ => None,
+        })
+        .collect();
+    let mm2 = 1e6;
+    let implied: Vec<f64> = cracks
+        .iter()
+        .zip(paper)
+        .filter(|(_, p)| **p > 0.0)
+        .map(|(k, p)| k.areas(&r.pair).0 * mm2 / (p / 100.0))
+        .collect();
+    let Some(first) = cracks.first() else {
+        return "The paper does not say which area its percentage refers to.".into();
+    };
+    let area = |reference| (*first).clone().with_reference(reference).areas(&r.pair).1 * mm2;
+    let mean = implied.iter().sum::<f64>() / implied.len().max(1) as f64;
+    let (lo, hi) = implied
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+            (a.min(*x), b.max(*x))
+        });
+    format!(
+        "The paper does not say which area its percentage refers to. Its cracked areas over its percentages imply a reference area of {mean:.0} mm^2 ({lo:.0} to {hi:.0} over cases 2 to {}); this pair's candidates (faults.crack_percentage_reference) are {:.0} mm^2 (centre_line: B h_c / sin(nu)), {:.0} mm^2 (half_section: B h_c) and {:.0} mm^2 (root_section: 2 B h_c); this run uses {}. The readings crack_pct_of_half_section and crack_pct_of_root_section run the report under the other two.",
+        implied.len() + 1,
+        area(CrackReference::CentreLine),
+        area(CrackReference::HalfSection),
+        area(CrackReference::RootSection),
+        match first.reference {
+            CrackReference::CentreLine => "centre_line",
+            CrackReference::HalfSection => "half_section",
+            CrackReference::RootSection => "root_section",
+        }
+    )
+}
+
 pub fn evaluate(defs: &[ClaimDef], r: &Results) -> Result<Vec<ClaimResult>> {
     let mut out = Vec::new();
     for d in defs {
@@ -610,7 +656,7 @@ fn decide(d: &ClaimDef, r: &Results) -> Result<Decided> {
                 ));
             }
             (
-                "The paper does not say which area its percentage refers to; geardyn uses the cracked area over B h_c / sin(nu) (a crack reaching the centre line over the whole width is 100 %), see `geardyn fault-study crack` summary.json.".into(),
+                crack_reference_note(r, &paper),
                 fig_in("fault_stiffness_crack", "crack_cases_stiffness"),
             )
         }

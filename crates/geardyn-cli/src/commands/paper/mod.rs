@@ -780,8 +780,18 @@ fn build(
         ),
     ] {
         let sev = SeverityModel::new(scenario, Vec::new(), kind)?;
-        let mut values = speed_grid(0.0, to, step).unwrap_or_else(|_| vec![0.0]);
-        if values.last().is_some_and(|v| *v < to - 1e-9) {
+        // A crack percentage the shape cannot reach under the scenario's
+        // reference area (its tip would leave the tooth) is left out.
+        let cap = match kind {
+            Growing::Crack => sev.max_severity(),
+            Growing::Spall => f64::INFINITY,
+        };
+        let mut values: Vec<f64> = speed_grid(0.0, to, step)
+            .unwrap_or_else(|_| vec![0.0])
+            .into_iter()
+            .filter(|v| *v < cap)
+            .collect();
+        if to < cap && values.last().is_some_and(|v| *v < to - 1e-9) {
             values.push(to);
         }
         let p = res.params(true);
