@@ -9,8 +9,9 @@ use geardyn::analysis::SweepMode;
 use geardyn::dynamics::GearDynamics;
 use geardyn::faults::Fault;
 use geardyn::geometry::GearPair;
+use geardyn::ode::lanes::LANES;
 use geardyn::stiffness::MeshStiffness;
-use geardyn::studies::{detail_run, run_case, SectionClock, StudyParams};
+use geardyn::studies::{detail_run, run_cases_batched, SectionClock, StudyParams};
 
 use super::grid::{AxisKind, Grid};
 use crate::faults::{Growing, SeverityModel};
@@ -72,6 +73,16 @@ pub struct PointResult {
 }
 
 /// What each point keeps beyond its case summary.
+/// A point ready to run, or its result (see [`PointRunner::run_all`]).
+enum Prepared {
+    /// Not run: invalid inputs.
+    Done(PointResult),
+    /// Run with its record kept (signal, indicators).
+    Detail(PointResult, GearDynamics, std::sync::Arc<Base>),
+    /// Run for its summary only; `bool`: the pair is faulty.
+    Plain(PointResult, GearDynamics, bool),
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Keep {
     /// The section points.
@@ -349,6 +360,62 @@ impl<'a> PointRunner<'a> {
     /// [`Status::Invalid`] with the reason; one that diverges is
     /// [`Status::Failed`].
     pub fn run(&mut self, index: u64, values: Vec<f64>) -> PointResult {
+        self.run_all([(index, values)]).remove(0)
+    }
+
+    /// Runs the points `(index, values)` in order ([`PointRunner::run`]
+    /// each). Consecutive points that need no stored signal and share their
+    /// study settings run four at a time in SIMD lanes
+    /// (`geardyn::studies::run_cases_batched`), which gives each the
+    /// numbers it gets alone, to the bit.
+    pub fn run_all(
+        &mut self,
+        points: impl IntoIterator<Item = (u64, Vec<f64>)>,
+    ) -> Vec<PointResult> {
+        let mut out = Vec::new();
+        // Plain points waiting for a batch: result so far, model, faulty.
+        let mut batch: Vec<(PointResult, GearDynamics, bool)> = Vec::new();
+        let flush = |batch: &mut Vec<(PointResult, GearDynamics, bool)>,
+                     out: &mut Vec<PointResult>,
+                     runner: &Self| {
+            let Some(faulty) = batch.first().map(|b| b.2) else {
+                return;
+            };
+            let params = runner.params(faulty);
+            let models: Vec<GearDynamics> = batch.iter().map(|b| b.1.clone()).collect();
+            let rpms: Vec<f64> = models.iter().map(|m| m.pinion_speed_rpm()).collect();
+            let cases = run_cases_batched(&models, &rpms, &params);
+            for ((r, model, _), c) in batch.drain(..).zip(cases) {
+                out.push(runner.finish(r, &model, None, c.map(|c| (c, None))));
+            }
+        };
+        for (index, values) in points {
+            match self.prepare(index, values) {
+                Prepared::Done(r) => {
+                    flush(&mut batch, &mut out, self);
+                    out.push(r);
+                }
+                Prepared::Detail(r, model, base) => {
+                    flush(&mut batch, &mut out, self);
+                    let params = self.params(base.faulty);
+                    let run = detail_run(&model, None, &params).map(|d| (d.case.clone(), Some(d)));
+                    out.push(self.finish(r, &model, Some(base.as_ref()), run));
+                }
+                Prepared::Plain(r, model, faulty) => {
+                    if batch.first().is_some_and(|b| b.2 != faulty) || batch.len() == LANES {
+                        flush(&mut batch, &mut out, self);
+                    }
+                    batch.push((r, model, faulty));
+                }
+            }
+        }
+        flush(&mut batch, &mut out, self);
+        out
+    }
+
+    /// A point's model and what it needs run, or its result when it cannot
+    /// be run.
+    fn prepare(&mut self, index: u64, values: Vec<f64>) -> Prepared {
         let mut r = PointResult {
             index,
             values,
@@ -367,33 +434,39 @@ impl<'a> PointRunner<'a> {
             Ok(m) => m,
             Err(e) => {
                 r.message = Some(e);
-                return r;
+                return Prepared::Done(r);
             }
         };
         let params = self.params(faulty);
         if let Err(e) = params.check_case(&model) {
             r.message = Some(e.to_string());
-            return r;
+            return Prepared::Done(r);
         }
-        let rpm = model.pinion_speed_rpm();
-        let want_signal = self.keep.indicators || self.keep.signal_samples > 0;
-        let (c, detail) = if want_signal {
-            match detail_run(&model, None, &params) {
-                Ok(d) => (d.case.clone(), Some(d)),
-                Err(e) => {
-                    r.status = Status::Failed;
-                    r.message = Some(e.to_string());
-                    return r;
-                }
-            }
+        if self.keep.indicators || self.keep.signal_samples > 0 {
+            Prepared::Detail(r, model, base)
         } else {
-            match run_case(&model, rpm, None, &params) {
-                Ok(c) => (c, None),
-                Err(e) => {
-                    r.status = Status::Failed;
-                    r.message = Some(e.to_string());
-                    return r;
-                }
+            Prepared::Plain(r, model, faulty)
+        }
+    }
+
+    /// The point's result from its run (with the detail run when the grid
+    /// keeps its signal: then `base` is the point's).
+    fn finish(
+        &self,
+        mut r: PointResult,
+        model: &GearDynamics,
+        base: Option<&Base>,
+        run: geardyn::Result<(
+            geardyn::studies::CaseResult,
+            Option<geardyn::studies::DetailRun>,
+        )>,
+    ) -> PointResult {
+        let (c, detail) = match run {
+            Ok(x) => x,
+            Err(e) => {
+                r.status = Status::Failed;
+                r.message = Some(e.to_string());
+                return r;
             }
         };
         r.steps_per_mesh_period = Some(c.steps_per_mesh_period as u32);
@@ -415,7 +488,7 @@ impl<'a> PointRunner<'a> {
                 if self.keep.section {
                     r.section = c.section.iter().map(|p| [p[0] * 1e6, p[1] * 1e3]).collect();
                 }
-                if let Some(d) = &detail {
+                if let (Some(d), Some(base)) = (&detail, base) {
                     let n = self.keep.signal_samples;
                     if n > 0 && !d.time_s.is_empty() {
                         let stride = d.time_s.len().div_ceil(n);
@@ -426,7 +499,7 @@ impl<'a> PointRunner<'a> {
                     }
                     if self.keep.indicators {
                         r.indicators =
-                            Some(self.indicators(&base, &model, d, c.steps_per_mesh_period));
+                            Some(self.indicators(base, model, d, c.steps_per_mesh_period));
                     }
                 }
             }

@@ -51,4 +51,6 @@ pub use self::bifurcation::{
 pub use self::detail::{detail_run, DetailRun};
 pub use self::evolution::{fault_evolution, parameter_evolution};
 pub use self::params::{SectionClock, StudyParams};
-pub use self::run::{run_case, CaseExponent, CaseResult, Hooks, Study, StudyEngine, UpDownStudy};
+pub use self::run::{
+    run_case, run_cases_batched, CaseExponent, CaseResult, Hooks, Study, StudyEngine, UpDownStudy,
+};

@@ -154,6 +154,37 @@ pub fn run_case(
     Ok(run_case_with(model, parameter, start, params, false)?.0)
 }
 
+/// [`run_case`] for each of `models` at `parameters` (the value recorded
+/// in each case), from each model's static state: consecutive cases with
+/// the same steps per mesh period run four at a time in SIMD lanes
+/// (`studies::lanes`; the same grouping as the lane engine of the speed
+/// bifurcation), the others alone. Each result equals [`run_case`]'s to the
+/// bit, whatever the grouping. Sequential: the caller parallelises over
+/// batches (a grid's chunks).
+pub fn run_cases_batched(
+    models: &[GearDynamics],
+    parameters: &[f64],
+    params: &StudyParams,
+) -> Vec<Result<CaseResult>> {
+    assert_eq!(models.len(), parameters.len(), "one parameter per model");
+    let isa = lane_isa();
+    let keys: Vec<usize> = models.iter().map(|m| params.steps_for(m)).collect();
+    let mut out = Vec::with_capacity(models.len());
+    let mut i = 0;
+    while i < models.len() {
+        let mut j = i + 1;
+        while j < models.len() && j - i < LANES && keys[j] == keys[i] {
+            j += 1;
+        }
+        match super::lanes::run_group(&models[i..j], &parameters[i..j], None, params, isa) {
+            Some(cases) => out.extend(cases),
+            None => out.extend((i..j).map(|k| run_case(&models[k], parameters[k], None, params))),
+        }
+        i = j;
+    }
+    out
+}
+
 /// [`run_case`], and with `keep` the stored record (every `sample_stride`-th
 /// step of the reduced state, times in `tau`).
 pub(crate) fn run_case_with(

@@ -107,3 +107,48 @@ fn lane_evolution_with_a_revolution_clock_equals_each_case_alone() {
         assert_eq!(text(c), text(&alone));
     }
 }
+
+#[test]
+fn batched_cases_equal_each_case_alone_across_mixed_step_counts_and_parameters() {
+    // A grid's batch: models that differ in a parameter (the mesh damping
+    // ratio) and in speed, including a low speed whose steps per mesh
+    // period differ (a group of its own).
+    use geardyn::dynamics::{DynamicsParams, GearDynamics};
+    use geardyn::geometry::GearPair;
+    use geardyn::stiffness::{MeshModel, StiffnessFitKind, StiffnessParams};
+    let pair = GearPair::seed_paper();
+    let k = MeshModel::new(&pair, &StiffnessParams::default())
+        .unwrap()
+        .compute()
+        .unwrap()
+        .curve;
+    let mut models = Vec::new();
+    for (rpm, zeta) in [
+        (5000.0, 0.07),
+        (5000.0, 0.10),
+        (7000.0, 0.05),
+        (1100.0, 0.07),
+        (6000.0, 0.07),
+        (6100.0, 0.12),
+    ] {
+        let p = DynamicsParams {
+            damping_ratio: zeta,
+            ..DynamicsParams::seed_paper(&pair)
+        };
+        models.push(GearDynamics::new(p, &k, StiffnessFitKind::Linear, rpm_to_rad_s(rpm)).unwrap());
+    }
+    let params = quick();
+    let rpms: Vec<f64> = models.iter().map(|m| m.pinion_speed_rpm()).collect();
+    let batched = geardyn::studies::run_cases_batched(&models, &rpms, &params);
+    assert_eq!(batched.len(), models.len());
+    for ((b, m), rpm) in batched.iter().zip(&models).zip(&rpms) {
+        let alone = run_case(m, *rpm, None, &params);
+        assert_eq!(text(b), text(&alone), "{rpm} rpm");
+    }
+    // Not every step count is the same: the low speed ran alone.
+    let steps: std::collections::BTreeSet<usize> = batched
+        .iter()
+        .map(|c| c.as_ref().unwrap().steps_per_mesh_period)
+        .collect();
+    assert!(steps.len() >= 2, "{steps:?}");
+}
