@@ -350,12 +350,14 @@ fn readings_table(verdicts: &[ClaimResult], runs: &[ReadingRun]) -> String {
             "No reading turns a claim to a better verdict without turning another to a worse one.".to_string()
         } else {
             format!(
-                "Readings that turn at least one claim to a better verdict and none to a worse one: {}.",
+                "Readings that turn at least one claim to a better verdict and none to a worse one: {}{}{}.",
+                if helpful.len() == 1 { "only " } else { "" },
                 helpful
                     .iter()
                     .map(|(n, name)| format!("{} ({n} claim{})", esc(name), if *n == 1 { "" } else { "s" }))
                     .collect::<Vec<_>>()
-                    .join(", ")
+                    .join(", "),
+                if helpful.len() == 1 { "; with one there is no combination to run" } else { "" }
             )
         }
     );
