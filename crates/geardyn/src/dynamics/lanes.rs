@@ -69,6 +69,8 @@ pub struct GearLanes<'a> {
     samples_f64: F64x4,
     /// The last index of each lane's table, `len - 1`, as a float.
     last_index: F64x4,
+    /// The constants of the excitation, held in memory (see [`LaneConsts`]).
+    k: LaneConsts,
     rev_rate: F64x4,
     mesh_angle_per_rev: F64x4,
     te_phase: F64x4,
@@ -121,6 +123,7 @@ impl<'a> GearLanes<'a> {
             tables: std::array::from_fn(|l| c[l].table),
             samples_f64: v(&|l| c[l].samples_f64),
             last_index: v(&|l| (c[l].table.len() - 1) as f64),
+            k: LaneConsts::new(),
             rev_rate: v(&|l| c[l].rev_rate),
             mesh_angle_per_rev: v(&|l| c[l].mesh_angle_per_rev),
             te_phase: v(&|l| c[l].te_phase),
@@ -154,9 +157,7 @@ impl<'a> GearLanes<'a> {
     /// [`GearDynamics::excitation`], the same operations per lane).
     #[inline(always)]
     pub fn excitation(&self, tau: F64x4) -> LaneExcitation {
-        let one = F64x4::splat(1.0);
-        let half = F64x4::splat(0.5);
-        let round = F64x4::splat(ROUND);
+        let (one, half, round) = (self.k.one, self.k.half, self.k.round);
         let r = tau * self.rev_rate;
         let f = r - ((r - half + round) - round);
         let frac = f.ge_select(one, f - one, f);
@@ -177,7 +178,7 @@ impl<'a> GearLanes<'a> {
         }
         let w = s - i_f;
         let kappa = F64x4(k) + w * F64x4(slope);
-        let (sn, cs) = sin_cos(self.mesh_angle_per_rev * frac + self.te_phase);
+        let (sn, cs) = sin_cos(self.mesh_angle_per_rev * frac + self.te_phase, &self.k);
         LaneExcitation {
             kappa,
             te: self.te0 + self.te1 * cs,
@@ -550,21 +551,55 @@ fn node(n: LaneNode) -> usize {
     }
 }
 
+/// The constants of [`GearLanes::excitation`] and its sine and cosine,
+/// each as four equal lanes held in the [`GearLanes`] (in memory, so that
+/// the vector operations take them as memory operands instead of
+/// broadcasting each scalar constant into a register on every use in the
+/// step loop, whose registers the states fill). The values are those of
+/// the scalar code (`GearDynamics::excitation`, `model::sin_cos`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct LaneConsts {
+    one: F64x4,
+    half: F64x4,
+    round: F64x4,
+    frac_2_pi: F64x4,
+    pio2_hi: F64x4,
+    pio2_lo: F64x4,
+    sin: [F64x4; 6],
+    cos: [F64x4; 6],
+}
+
+impl LaneConsts {
+    fn new() -> Self {
+        let c = F64x4::splat;
+        LaneConsts {
+            one: c(1.0),
+            half: c(0.5),
+            round: c(ROUND),
+            frac_2_pi: c(std::f64::consts::FRAC_2_PI),
+            pio2_hi: c(PIO2_HI),
+            pio2_lo: c(PIO2_LO),
+            sin: [S1, S2, S3, S4, S5, S6].map(c),
+            cos: [C1, C2, C3, C4, C5, C6].map(c),
+        }
+    }
+}
+
 /// `(sin x, cos x)` per lane: the reduction and polynomials of the scalar
 /// `sin_cos` of [`GearDynamics`] (Cody-Waite with fdlibm's split of pi/2,
 /// fdlibm's `__kernel_sin`/`__kernel_cos`), the quadrant applied by selects.
 #[inline(always)]
-fn sin_cos(x: F64x4) -> (F64x4, F64x4) {
-    let round = F64x4::splat(ROUND);
-    let shifted = x * F64x4::splat(std::f64::consts::FRAC_2_PI) + round;
+fn sin_cos(x: F64x4, k: &LaneConsts) -> (F64x4, F64x4) {
+    let round = k.round;
+    let shifted = x * k.frac_2_pi + round;
     let kf = shifted - round;
     let q = shifted.to_bits();
-    let r = (x - kf * F64x4::splat(PIO2_HI)) - kf * F64x4::splat(PIO2_LO);
+    let r = (x - kf * k.pio2_hi) - kf * k.pio2_lo;
     let z = r * r;
-    let c = |v: f64| F64x4::splat(v);
-    let s = r + r * z * (c(S1) + z * (c(S2) + z * (c(S3) + z * (c(S4) + z * (c(S5) + z * c(S6))))));
-    let co = c(1.0) - c(0.5) * z
-        + z * z * (c(C1) + z * (c(C2) + z * (c(C3) + z * (c(C4) + z * (c(C5) + z * c(C6))))));
+    let [s1, s2, s3, s4, s5, s6] = k.sin;
+    let [c1, c2, c3, c4, c5, c6] = k.cos;
+    let s = r + r * z * (s1 + z * (s2 + z * (s3 + z * (s4 + z * (s5 + z * s6)))));
+    let co = k.one - k.half * z + z * z * (c1 + z * (c2 + z * (c3 + z * (c4 + z * (c5 + z * c6)))));
     // Quadrant q: (s, c), (c, -s), (-s, -c), (-c, s): swap on bit 0, the
     // sine negated on bit 1, the cosine on bit 1 of q + 1.
     // On the bit patterns, with no branch, so that the lanes stay in one
