@@ -31,6 +31,11 @@ impl Csv {
         self.text.push('\n');
     }
 
+    /// The table's text.
+    pub fn as_bytes(&self) -> &[u8] {
+        self.text.as_bytes()
+    }
+
     /// Writes the table atomically.
     pub fn write(&self, path: &Path) -> Result<()> {
         write_atomic(path, self.text.as_bytes())

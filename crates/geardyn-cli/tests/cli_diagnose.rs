@@ -263,3 +263,85 @@ fn bad_recordings_are_refused_by_name() {
         "--channel",
     );
 }
+
+/// `geardyn synth` killed while it writes: the folder holds the whole set
+/// or does not exist. The process is killed as soon as its hidden staging
+/// folder appears beside the target (the files are being written then);
+/// should it finish first, the set must be whole.
+#[test]
+fn an_interrupted_synth_leaves_the_whole_set_or_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("rec");
+    let bin = assert_cmd::cargo::cargo_bin("geardyn");
+    let mut interrupted = 0;
+    for attempt in 0..3 {
+        let _ = std::fs::remove_dir_all(&out);
+        let mut child = std::process::Command::new(&bin)
+            .args(["synth", "--fs", "50000", "--duration", "8", "--seed"])
+            .arg((attempt + 1).to_string())
+            .arg("--out")
+            .arg(&out)
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .unwrap();
+        let staging = || {
+            std::fs::read_dir(dir.path())
+                .unwrap()
+                .filter_map(|e| e.ok())
+                .any(|e| e.file_name().to_string_lossy().starts_with(".rec.set-"))
+        };
+        let started = std::time::Instant::now();
+        let mut killed = false;
+        while started.elapsed().as_secs() < 120 {
+            if staging() {
+                child.kill().unwrap();
+                killed = true;
+                break;
+            }
+            if child.try_wait().unwrap().is_some() {
+                break;
+            }
+            std::thread::sleep(std::time::Duration::from_micros(200));
+        }
+        child.wait().unwrap();
+        if out.exists() {
+            let mut names: Vec<String> = std::fs::read_dir(&out)
+                .unwrap()
+                .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+                .collect();
+            names.sort();
+            assert_eq!(
+                names,
+                [
+                    "recording.csv",
+                    "recording.json",
+                    "recording.npy",
+                    "recording.wav"
+                ]
+            );
+            let meta = json(out.join("recording.json"));
+            let n = meta["samples"].as_u64().unwrap() as usize;
+            let rows = std::fs::read_to_string(out.join("recording.csv"))
+                .unwrap()
+                .lines()
+                .count();
+            assert_eq!(rows, n + 1, "the CSV is whole");
+            let wav = std::fs::read(out.join("recording.wav")).unwrap();
+            assert_eq!(wav.len(), 44 + 2 * 4 * n, "the WAV is whole");
+        } else if killed {
+            interrupted += 1;
+        }
+    }
+    eprintln!("{interrupted} of 3 synths killed while writing left nothing");
+    // A folder holding other files is refused before anything is written.
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::write(out.join("notes.txt"), "mine").unwrap();
+    let a = geardyn()
+        .args(["synth", "--fs", "20000", "--duration", "1", "--out"])
+        .arg(&out)
+        .assert()
+        .code(2);
+    let err = String::from_utf8_lossy(&a.get_output().stderr).to_string();
+    assert!(err.contains("notes.txt"), "{err}");
+    assert_eq!(std::fs::read_dir(&out).unwrap().count(), 1);
+}

@@ -23,8 +23,9 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use geardyn::diagnose::{
-    angle_from_pulses, estimate, pulse_times, refine_speed, Estimate, EstimateSettings, FaultType,
-    MeasuredOrders, Signature, SignatureLibrary, MIN_REVOLUTIONS,
+    angle_from_pulses, calibrate_discrepancy, estimate, perturbed_housings, pulse_times,
+    refine_speed, DiscrepancyCalibration, Estimate, EstimateSettings, FaultType, MeasuredOrders,
+    Signature, SignatureLibrary, MIN_REVOLUTIONS,
 };
 use geardyn::faults::{Fault, FaultGrowth};
 use geardyn::geometry::GearPair;
@@ -43,6 +44,20 @@ use crate::scenario::{Scenario, ScenarioError};
 /// Version of the library's contents; a change of the simulation or the
 /// stored form changes it, and old cache files are rebuilt.
 pub const LIBRARY_VERSION: &str = "geardyn-signatures-1";
+
+/// Version of the discrepancy calibration's method and stored form.
+pub const CALIBRATION_VERSION: &str = "geardyn-discrepancy-2";
+
+/// Perturbed housings of the calibration
+/// ([`geardyn::diagnose::calibrate_discrepancy`]).
+pub const CALIBRATION_HOUSINGS: usize = 4;
+
+/// Seed of the perturbed housings.
+pub const CALIBRATION_SEED: u64 = 1;
+
+/// The share of the calibration's trials whose 90 % interval holds the
+/// truth.
+pub const CALIBRATION_COVERAGE: f64 = 0.9;
 
 /// Relative step of the geometric grid of library speeds.
 pub const SPEED_GRID_STEP: f64 = 0.005;
@@ -264,6 +279,88 @@ pub fn cached_library(
     ))
 }
 
+/// The calibration of the model discrepancy's factor for `library`
+/// (`library_key`: its [`CacheInfo::key`]) through the scenario's path at
+/// `settings`, from `cache_dir` when it holds it, else computed
+/// ([`geardyn::diagnose::calibrate_discrepancy`] on
+/// [`CALIBRATION_HOUSINGS`] housings from [`CALIBRATION_SEED`]) and stored
+/// there (as the library is).
+pub fn cached_calibration(
+    scenario: &Scenario,
+    library: &SignatureLibrary,
+    library_key: &str,
+    settings: &EstimateSettings,
+    cache_dir: Option<&Path>,
+) -> Result<(DiscrepancyCalibration, CacheInfo)> {
+    let start = Instant::now();
+    let path = crate::sensor::housing_path(scenario);
+    let s = EstimateSettings {
+        discrepancy_factor_crack: 1.0,
+        discrepancy_factor_spall: 1.0,
+        ..*settings
+    };
+    let key = format!(
+        "{CALIBRATION_VERSION}\nlibrary={library_key}\nhousings={CALIBRATION_HOUSINGS}\nseed={CALIBRATION_SEED}\ncoverage={CALIBRATION_COVERAGE}\nsettings={}\npath={}",
+        serde_json::to_string(&s)?,
+        serde_json::to_string(&path)?
+    );
+    let hash = format!("{:016x}", fnv1a(&key));
+    let file = cache_dir.map(|d| d.join(format!("discrepancy-{hash}.json")));
+    let info = |hit: bool| CacheInfo {
+        path: file.clone(),
+        hit,
+        key: hash.clone(),
+        seconds: start.elapsed().as_secs_f64(),
+    };
+    if let Some(p) = &file {
+        if let Ok(text) = std::fs::read_to_string(p) {
+            if let Ok(c) = serde_json::from_str::<CalibrationFile>(&text) {
+                if c.key == key {
+                    return Ok((c.calibration, info(true)));
+                }
+            }
+        }
+    }
+    let housings = perturbed_housings(&path, CALIBRATION_HOUSINGS, CALIBRATION_SEED);
+    let calibration = calibrate_discrepancy(library, &path, &housings, &s, CALIBRATION_COVERAGE)?;
+    if let Some(p) = &file {
+        let c = CalibrationFile { key, calibration };
+        if let Err(e) = crate::write_atomic(p, &serde_json::to_vec(&c)?) {
+            eprintln!(
+                "warning: the discrepancy calibration could not be cached at {}: {e:#}",
+                p.display()
+            );
+        }
+        return Ok((c.calibration, info(false)));
+    }
+    Ok((calibration, info(false)))
+}
+
+#[derive(Serialize, Deserialize)]
+struct CalibrationFile {
+    key: String,
+    calibration: DiscrepancyCalibration,
+}
+
+/// The model discrepancy's factors a diagnosis used, and where they came
+/// from.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CalibrationInfo {
+    /// `kappa` of the cracks.
+    pub factor_crack: f64,
+    /// `kappa` of the spalls.
+    pub factor_spall: f64,
+    /// Share of the calibration's crack trials whose 90 % interval held the
+    /// truth at `factor_crack`.
+    pub coverage_crack: f64,
+    /// The same for the spalls.
+    pub coverage_spall: f64,
+    /// Calibration trials.
+    pub trials: usize,
+    /// The cache.
+    pub cache: CacheInfo,
+}
+
 /// The true fault of a synthetic recording.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Truth {
@@ -372,6 +469,8 @@ pub struct Diagnosis {
     pub residual: Vec<f64>,
     /// The library's origin.
     pub library: CacheInfo,
+    /// The model discrepancy's calibration.
+    pub calibration: CalibrationInfo,
     /// Seconds of order tracking and averaging, and of matching.
     pub seconds_tracking: f64,
     /// Seconds of matching.
@@ -498,9 +597,15 @@ pub fn diagnose(
     let seconds_tracking = start.elapsed().as_secs_f64();
     let lib_speed = library_speed(speed);
     let (library, cache) = cached_library(scenario, lib_speed, grid, cache_dir)?;
+    let (cal, cal_cache) = cached_calibration(scenario, &library, &cache.key, settings, cache_dir)?;
     let t1 = Instant::now();
     let path = crate::sensor::housing_path(scenario);
-    let est = estimate(&measured, &library, &path, speed, max_order, settings)?;
+    let settings = EstimateSettings {
+        discrepancy_factor_crack: cal.factor_crack,
+        discrepancy_factor_spall: cal.factor_spall,
+        ..*settings
+    };
+    let est = estimate(&measured, &library, &path, speed, max_order, &settings)?;
     let mut in_bands = vec![realfft::num_complex::Complex64::new(0.0, 0.0); measured.orders.len()];
     for &(lo, hi) in &est.bands {
         in_bands[lo..=hi].copy_from_slice(&measured.orders[lo..=hi]);
@@ -519,6 +624,14 @@ pub fn diagnose(
         best_fit,
         residual,
         library: cache,
+        calibration: CalibrationInfo {
+            factor_crack: cal.factor_crack,
+            factor_spall: cal.factor_spall,
+            coverage_crack: cal.coverage_crack,
+            coverage_spall: cal.coverage_spall,
+            trials: cal.trials.len(),
+            cache: cal_cache,
+        },
         seconds_tracking,
         seconds_matching: t1.elapsed().as_secs_f64(),
         estimate: est,

@@ -127,6 +127,8 @@ pub struct Row {
     pub max_severity_error: f64,
     /// Share of trials whose 90 % interval holds the truth.
     pub interval_coverage: f64,
+    /// Mean width of the 90 % interval over the range.
+    pub mean_interval_width: f64,
 }
 
 /// The library's severity range of a fault type (0 to its largest).
@@ -167,7 +169,14 @@ pub fn run(
     }
     // Build (or read) the library once before the trials run in parallel.
     let lib_speed = crate::diagnose::library_speed(settings.speed_rpm);
-    crate::diagnose::cached_library(scenario, lib_speed, &grid, cache_dir)?;
+    let (library, info) = crate::diagnose::cached_library(scenario, lib_speed, &grid, cache_dir)?;
+    crate::diagnose::cached_calibration(
+        scenario,
+        &library,
+        &info.key,
+        &settings.estimate,
+        cache_dir,
+    )?;
     let path = settings.path.clone();
     let est = settings.estimate;
     let trials: Vec<Vec<Trial>> = truths
@@ -254,6 +263,14 @@ pub fn run(
                 correct_type: t.iter().filter(|t| t.fault_type == f).count() as f64 / n,
                 mean_severity_error: errs.iter().sum::<f64>() / errs.len() as f64,
                 max_severity_error: errs.iter().copied().fold(0.0, f64::max),
+                mean_interval_width: if f == FaultType::Healthy {
+                    f64::NAN
+                } else {
+                    t.iter()
+                        .map(|t| (t.severity_high - t.severity_low) / range)
+                        .sum::<f64>()
+                        / n
+                },
                 interval_coverage: if f == FaultType::Healthy {
                     f64::NAN
                 } else {

@@ -32,6 +32,7 @@ pub mod scenario;
 pub mod sensor;
 pub mod severity;
 pub mod sweep;
+pub mod synth;
 
 pub use field::FieldValue;
 pub use scenario::{Scenario, ScenarioError, BUILTIN_TOML};

@@ -379,6 +379,104 @@ pub fn read_signals(path: &Path) -> Result<Signals> {
     Ok(sig)
 }
 
+/// Checks that `dir` can take the set `names` ([`write_set`]): absent, or a
+/// folder holding only files of `names`.
+pub fn check_set_folder(dir: &Path, names: &[&str]) -> Result<()> {
+    if dir.exists() {
+        if !dir.is_dir() {
+            return Err(err(format!(
+                "invalid --out {}: it is a file, not a folder",
+                dir.display()
+            )));
+        }
+        let others: Vec<String> = std::fs::read_dir(dir)
+            .with_context(|| format!("reading {}", dir.display()))?
+            .filter_map(|e| e.ok())
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .filter(|n| !names.contains(&n.as_str()))
+            .collect();
+        if !others.is_empty() {
+            return Err(err(format!(
+                "invalid --out {}: it holds other files ({}); the recording's files are written as a set into a folder of their own: name a new or empty folder, or one holding only an earlier recording",
+                dir.display(),
+                others.join(", ")
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// Writes the files `names` (each file's bytes from `produce`) into the
+/// folder `dir` as one set: all into a new hidden folder beside `dir`
+/// (`.<dir>.set-<pid>-<ns>.tmp`, each file synced), then that folder
+/// renamed to `dir`, so an interrupted or failed write leaves either the
+/// whole new set or none of it (the staging folder, hidden, beside).
+///
+/// `dir` may not exist, or hold nothing but files of `names` (an earlier
+/// set, renamed aside and removed once the new one is in place; a crash
+/// between those two renames leaves no `dir`, the old set in a hidden
+/// folder beside it). A `dir` that holds anything else is refused before
+/// anything is written: the set needs a folder of its own.
+pub fn write_set(
+    dir: &Path,
+    names: &[&str],
+    mut produce: impl FnMut(&str) -> Result<Vec<u8>>,
+) -> Result<()> {
+    use std::io::Write;
+    check_set_folder(dir, names)?;
+    let parent = dir
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    std::fs::create_dir_all(parent)
+        .with_context(|| format!("creating folder {}", parent.display()))?;
+    let base = dir
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "out".into());
+    let nanos = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_nanos());
+    let tag = format!("{}-{nanos}", std::process::id());
+    let stage = parent.join(format!(".{base}.set-{tag}.tmp"));
+    std::fs::create_dir(&stage).with_context(|| format!("creating {}", stage.display()))?;
+    let staged = (|| -> Result<()> {
+        for name in names {
+            let bytes = produce(name)?;
+            let p = stage.join(name);
+            let mut f =
+                std::fs::File::create(&p).with_context(|| format!("writing {}", p.display()))?;
+            f.write_all(&bytes)
+                .and_then(|_| f.sync_all())
+                .with_context(|| format!("writing {}", p.display()))?;
+        }
+        Ok(())
+    })();
+    if let Err(e) = staged {
+        let _ = std::fs::remove_dir_all(&stage);
+        return Err(e);
+    }
+    let old = parent.join(format!(".{base}.old-{tag}.tmp"));
+    let had_old = dir.exists();
+    let swap = (|| -> std::io::Result<()> {
+        if had_old {
+            std::fs::rename(dir, &old)?;
+        }
+        std::fs::rename(&stage, dir)
+    })();
+    if let Err(e) = swap {
+        if had_old && !dir.exists() {
+            let _ = std::fs::rename(&old, dir);
+        }
+        let _ = std::fs::remove_dir_all(&stage);
+        return Err(e).with_context(|| format!("moving the recording into {}", dir.display()));
+    }
+    if had_old {
+        let _ = std::fs::remove_dir_all(&old);
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -434,6 +532,67 @@ mod tests {
         let e = read_signals(&p).unwrap_err().to_string();
         assert!(e.contains("evenly spaced"), "{e}");
         std::fs::remove_dir_all(dir).ok();
+    }
+
+    #[test]
+    fn a_set_is_written_whole_or_not_at_all() {
+        let root = std::env::temp_dir().join(format!("geardyn-set-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&root);
+        std::fs::create_dir_all(&root).unwrap();
+        let dir = root.join("rec");
+        let names = ["a.wav", "a.csv", "a.json"];
+        let content =
+            |tag: &str| move |n: &str| -> Result<Vec<u8>> { Ok(format!("{tag} {n}").into_bytes()) };
+        write_set(&dir, &names, content("one")).unwrap();
+        let read = |n: &str| std::fs::read_to_string(dir.join(n)).unwrap();
+        assert_eq!(read("a.json"), "one a.json");
+        // Interrupted at the third file (the producer fails): the earlier
+        // set is untouched, no staging folder is left.
+        let mut calls = 0;
+        let e = write_set(&dir, &names, |n| {
+            calls += 1;
+            if calls == 3 {
+                Err(err("interrupted".into()))
+            } else {
+                Ok(format!("two {n}").into_bytes())
+            }
+        })
+        .unwrap_err();
+        assert!(e.to_string().contains("interrupted"));
+        for n in names {
+            assert_eq!(read(n), format!("one {n}"));
+        }
+        let entries = |d: &Path| -> Vec<String> {
+            let mut v: Vec<String> = std::fs::read_dir(d)
+                .unwrap()
+                .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+                .collect();
+            v.sort();
+            v
+        };
+        assert_eq!(entries(&root), ["rec"]);
+        // Interrupted on a new folder: nothing at all.
+        let fresh = root.join("fresh");
+        assert!(write_set(&fresh, &names, |_| Err(err("stop".into()))).is_err());
+        assert!(!fresh.exists());
+        assert_eq!(entries(&root), ["rec"]);
+        // A whole new set replaces the old one.
+        write_set(&dir, &names, content("three")).unwrap();
+        for n in names {
+            assert_eq!(read(n), format!("three {n}"));
+        }
+        assert_eq!(entries(&root), ["rec"]);
+        // A folder with other files is refused, untouched.
+        std::fs::write(dir.join("notes.txt"), "mine").unwrap();
+        let e = write_set(&dir, &names, content("four"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("notes.txt") && e.contains("folder of their own"),
+            "{e}"
+        );
+        assert_eq!(read("a.csv"), "three a.csv");
+        std::fs::remove_dir_all(root).ok();
     }
 
     fn tempdir() -> std::path::PathBuf {

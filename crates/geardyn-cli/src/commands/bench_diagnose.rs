@@ -99,6 +99,9 @@ pub fn run(scenario: &Scenario, args: &BenchDiagnoseArgs) -> Result<()> {
         "cold_s": cold,
         "cold_library_build_s": cold_d.library.seconds,
         "cold_library_hit": cold_d.library.hit,
+        "cold_calibration_s": cold_d.calibration.cache.seconds,
+        "discrepancy_factor_crack": cold_d.calibration.factor_crack,
+        "discrepancy_factor_spall": cold_d.calibration.factor_spall,
         "warm_s": warm,
         "warm_median_s": median,
         "warm_library_read_s": warm_d.library.seconds,
@@ -138,6 +141,9 @@ pub struct HeldoutArgs {
     /// First seed.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// How the model discrepancy is estimated: per band (band) or pooled over the bands (global).
+    #[arg(long)]
+    pub discrepancy: Option<String>,
     /// Folder for heldout_trials.csv, heldout_table.csv and .json (none: stdout only).
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -154,6 +160,21 @@ pub fn heldout(scenario: &Scenario, args: &HeldoutArgs) -> Result<()> {
     };
     if let Some(d) = args.gain_degree {
         s.estimate.gain_degree = d;
+    }
+    match args.discrepancy.as_deref() {
+        None => {}
+        Some("band") => {
+            s.estimate.discrepancy_pooling = geardyn::diagnose::DiscrepancyPooling::Band
+        }
+        Some("global") => {
+            s.estimate.discrepancy_pooling = geardyn::diagnose::DiscrepancyPooling::Global
+        }
+        Some(o) => {
+            return Err(crate::UsageError(format!(
+                "invalid --discrepancy {o:?}: must be band or global"
+            ))
+            .into())
+        }
     }
     let tmp = tempfile::tempdir()?;
     let t0 = Instant::now();
@@ -192,9 +213,10 @@ pub fn heldout(scenario: &Scenario, args: &HeldoutArgs) -> Result<()> {
         "mean_severity_error_of_range",
         "max_severity_error_of_range",
         "interval_coverage",
+        "mean_interval_width_of_range",
     ]);
-    println!("| SNR [dB] | truth | trials | diagnosed faulty | right type | mean severity error / range | max | 90 % interval holds truth |");
-    println!("|---:|---|---:|---:|---:|---:|---:|---:|");
+    println!("| SNR [dB] | truth | trials | diagnosed faulty | right type | mean severity error / range | max | 90 % interval holds truth | mean interval width / range |");
+    println!("|---:|---|---:|---:|---:|---:|---:|---:|---:|");
     for r in &rows {
         rc.row(&[
             num(r.snr_db),
@@ -205,6 +227,7 @@ pub fn heldout(scenario: &Scenario, args: &HeldoutArgs) -> Result<()> {
             num(r.mean_severity_error),
             num(r.max_severity_error),
             num(r.interval_coverage),
+            num(r.mean_interval_width),
         ]);
         let sev = |v: f64| {
             if r.truth == FaultType::Healthy {
@@ -214,7 +237,7 @@ pub fn heldout(scenario: &Scenario, args: &HeldoutArgs) -> Result<()> {
             }
         };
         println!(
-            "| {} | {} | {} | {:.0} % | {:.0} % | {} | {} | {} |",
+            "| {} | {} | {} | {:.0} % | {:.0} % | {} | {} | {} | {} |",
             r.snr_db,
             r.truth.name(),
             r.trials,
@@ -226,7 +249,8 @@ pub fn heldout(scenario: &Scenario, args: &HeldoutArgs) -> Result<()> {
                 "-".to_string()
             } else {
                 format!("{:.0} %", 100.0 * r.interval_coverage)
-            }
+            },
+            sev(r.mean_interval_width)
         );
     }
     eprintln!(

@@ -16,7 +16,6 @@ use geardyn_scenario::diagnose::{
     default_cache_dir, diagnose, Diagnosis, LibraryGrid, SpeedSource, TSA_POINTS,
 };
 use geardyn_scenario::recording::{read_signals, Signals};
-use serde_json::json;
 
 use crate::output::{num, write_atomic, Csv};
 use crate::plot::{Figure, Grid, Series};
@@ -210,7 +209,8 @@ fn short(v: f64) -> String {
     format!("{v:.1}")
 }
 
-/// The summary's JSON (the same keys whatever the answer).
+/// The summary's JSON (the same keys whatever the answer:
+/// [`geardyn_scenario::synth::summary`]).
 pub fn summary(
     d: &Diagnosis,
     args: &DiagnoseArgs,
@@ -219,36 +219,14 @@ pub fn summary(
     settings: &EstimateSettings,
     torque_nm: f64,
 ) -> serde_json::Value {
-    let e = &d.estimate;
-    json!({
-        "fault_type": e.fault_type,
-        "probabilities": e.probabilities,
-        "severity": e.severity,
-        "severity_if_crack": e.severity_if_crack,
-        "severity_if_spall": e.severity_if_spall,
-        "speed_rpm": d.speed_rpm,
-        "speed_range_rpm": [d.speed_range_rpm.0, d.speed_range_rpm.1],
-        "speed_source": d.speed_source,
-        "library_speed_rpm": d.library_speed_rpm,
-        "load_torque_nm": torque_nm,
-        "revolutions": d.revolutions,
-        "signal": args.signal.display().to_string(),
-        "channel": channel,
-        "sample_rate_hz": fs,
-        "mesh_harmonic_bands": e.bands,
-        "noise_variance_per_order_records": e.noise_variance_records,
-        "noise_variance_per_order_used": e.noise_variance,
-        "library": d.library,
-        "seconds": {"tracking_and_indicators": d.seconds_tracking, "library": d.library.seconds, "matching": d.seconds_matching},
-        "settings": settings,
-        "method": "TSA orders near each mesh harmonic matched to simulated housing accelerations (healthy, cracks by percentage, spalls by length, at the library speed); nuisance: a complex gain polynomial per mesh harmonic (transfer path), the fault's angle (integrated by Laplace's method), the noise level (records' scatter or the best fit's residual); priors 1/3 per type, uniform in severity; severity = posterior median, low/high = 5 %/95 % quantiles",
-        "evidence": {
-            "figure": "evidence.png",
-            "tsa": "tsa.csv",
-            "likelihood": "fits.csv",
-            "indicators": "indicators.json",
-        },
-    })
+    geardyn_scenario::synth::summary(
+        d,
+        &args.signal.display().to_string(),
+        channel,
+        fs,
+        settings,
+        torque_nm,
+    )
 }
 
 struct Written<'a> {
@@ -300,16 +278,7 @@ fn write(d: &Diagnosis, args: &DiagnoseArgs, w: &Written<'_>) -> Result<()> {
             num(f.phase_rad.to_degrees()),
         ]);
     }
-    let ind = json!({
-        "paper": d.indicators.paper,
-        "tsa_metrics": d.indicators.tsa_metrics,
-        "na4": d.indicators.na4.last(),
-        "nb4": d.indicators.nb4.last(),
-        "na4_star": d.indicators.na4_star.last(),
-        "nb4_star": d.indicators.nb4_star.last(),
-        "revolutions": d.indicators.revolutions,
-        "note": "NA4* and NB4* against the recording's own running average (no healthy reference recording given)",
-    });
+    let ind = geardyn_scenario::synth::indicators_json(d);
     let angle: Vec<f64> = (0..TSA_POINTS)
         .map(|i| 360.0 * i as f64 / TSA_POINTS as f64)
         .collect();

@@ -9,17 +9,14 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use clap::{Args, ValueEnum};
-use geardyn::diagnose::FaultType;
-use geardyn::sensor::{RecordingSettings, SpeedProfile};
-use geardyn_scenario::diagnose::{library_fault, synth, LibraryGrid};
-use geardyn_scenario::sensor::{housing_path, SensorToml};
-use serde_json::json;
+use geardyn_scenario::synth::{sample_time, synth_recording, Housing, SynthOutput, SynthRequest};
 
 use crate::faults::FaultFlags;
 use crate::npy::npy_f64_2d;
-use crate::output::{num, write_atomic, Csv};
+use crate::output::{num, Csv};
 use crate::scenario::Scenario;
 use crate::UsageError;
+use geardyn_scenario::recording::{check_set_folder, write_set};
 
 /// Which housing the recording passes through.
 #[derive(Clone, Copy, Debug, ValueEnum)]
@@ -83,19 +80,12 @@ pub struct SynthArgs {
     pub out: PathBuf,
 }
 
-/// Channel names of the files, in column order (`time_s` not in the WAV).
-pub const CHANNELS: [&str; 3] = ["time_s", "acceleration_m_per_s2", "tacho_v"];
+pub use geardyn_scenario::synth::{CHANNELS, RECORDING_FILES};
 
 /// Runs `geardyn synth`.
 pub fn run(scenario: &Scenario, args: &SynthArgs) -> Result<()> {
-    let pair = scenario.gear_pair()?;
-    let mut faults = args.faults.faults(scenario)?;
-    if let Some(p) = args.crack_pct {
-        faults.extend(library_fault(&pair, FaultType::Crack, p, args.tooth)?);
-    }
-    if let Some(l) = args.spall_mm {
-        faults.extend(library_fault(&pair, FaultType::Spall, l, args.tooth)?);
-    }
+    check_set_folder(&args.out, &RECORDING_FILES)?;
+    let faults = args.faults.faults(scenario)?;
     if !(args.fs.is_finite()
         && args.fs >= 1.0
         && args.fs <= 4_294_967_295.0
@@ -107,86 +97,58 @@ pub fn run(scenario: &Scenario, args: &SynthArgs) -> Result<()> {
         ))
         .into());
     }
-    let path = match args.housing {
-        HousingArg::Scenario => housing_path(scenario),
-        HousingArg::Heldout => geardyn_scenario::heldout::heldout_path(),
-    };
-    let settings = RecordingSettings {
-        sample_rate_hz: args.fs,
-        duration_s: args.duration,
-        speed: SpeedProfile {
-            mean_rpm: args.speed,
-            drift_fraction: args.speed_drift_pct / 100.0,
-            fluctuation_fraction: args.speed_fluctuation_pct / 100.0,
-            fluctuation_period_s: args.fluctuation_period_s,
-        },
+    let request = SynthRequest {
+        crack_pct: args.crack_pct,
+        spall_mm: args.spall_mm,
+        tooth: args.tooth,
+        speed_rpm: args.speed,
         snr_db: (!args.no_noise).then_some(args.snr_db),
         seed: args.seed,
-        tacho_pulses_per_revolution: args.tacho_ppr,
-        start_angle_rad: 0.0,
+        duration_s: args.duration,
+        sample_rate_hz: args.fs,
+        speed_drift_pct: args.speed_drift_pct,
+        speed_fluctuation_pct: args.speed_fluctuation_pct,
+        fluctuation_period_s: args.fluctuation_period_s,
+        tacho_ppr: args.tacho_ppr,
+        housing: match args.housing {
+            HousingArg::Scenario => Housing::Scenario,
+            HousingArg::Heldout => Housing::Heldout,
+        },
     };
-    let (rec, truth) = synth(scenario, &faults, &path, &settings)?;
+    let SynthOutput {
+        recording: rec,
+        meta,
+    } = synth_recording(scenario, &faults, &request)?;
     let n = rec.acceleration.len();
     let mut csv = Csv::new(&CHANNELS);
     let mut flat = Vec::with_capacity(3 * n);
     for (i, (a, t)) in rec.acceleration.iter().zip(&rec.tacho).enumerate() {
-        let row = [i as f64 / rec.sample_rate_hz, *a, *t];
+        let row = [sample_time(i, rec.sample_rate_hz), *a, *t];
         csv.row(&row.map(num));
         flat.extend_from_slice(&row);
     }
-    let range =
-        geardyn_scenario::heldout::severity_range(&LibraryGrid::default(), truth.fault_type);
-    let meta = json!({
-        "sample_rate_hz": rec.sample_rate_hz,
-        "samples": n,
-        "duration_s": n as f64 / rec.sample_rate_hz,
-        "channels": CHANNELS,
-        "wav_channels": &CHANNELS[1..],
-        "units": {"time_s": "s", "acceleration_m_per_s2": "m/s^2", "tacho_v": "V"},
-        "tacho_pulses_per_revolution": args.tacho_ppr,
-        "truth": {
-            "fault_type": truth.fault_type,
-            "severity": truth.severity,
-            "unit": truth.unit,
-            "faults": truth.faults,
-            "library_severity_range": if truth.fault_type == FaultType::Healthy { serde_json::Value::Null } else { json!([0.0, range]) },
-            "speed_rpm": {
-                "mean": args.speed,
-                "drift_pct": args.speed_drift_pct,
-                "fluctuation_pct": args.speed_fluctuation_pct,
-                "fluctuation_period_s": args.fluctuation_period_s,
-                "min": rec.speed_rpm.iter().copied().fold(f64::INFINITY, f64::min),
-                "max": rec.speed_rpm.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-            },
-        },
-        "snr_db": settings.snr_db,
-        "noise_std_m_per_s2": rec.noise_std,
-        "seed": args.seed,
-        "max_order": rec.max_order,
-        "housing": match args.housing { HousingArg::Scenario => "scenario", HousingArg::Heldout => "heldout" },
-        "sensor": SensorToml::from_path(&path),
-        "load_torque_nm": scenario.load.torque_nm,
-    });
-    // Everything is computed: now the files.
+    // Everything is computed: now the files, as one set (all or none).
+    let wav =
+        geardyn_scenario::recording::wav_f32(args.fs as u32, &[&rec.acceleration, &rec.tacho]);
+    let npy = npy_f64_2d(n, 3, &flat);
+    let json_text = serde_json::to_string_pretty(&meta)?;
     let out = &args.out;
-    write_atomic(
-        &out.join("recording.wav"),
-        &geardyn_scenario::recording::wav_f32(args.fs as u32, &[&rec.acceleration, &rec.tacho]),
-    )?;
-    csv.write(&out.join("recording.csv"))?;
-    write_atomic(&out.join("recording.npy"), &npy_f64_2d(n, 3, &flat))?;
-    write_atomic(
-        &out.join("recording.json"),
-        serde_json::to_string_pretty(&meta)?.as_bytes(),
-    )?;
+    write_set(out, &RECORDING_FILES, |name| {
+        Ok(match name {
+            "recording.wav" => wav.clone(),
+            "recording.csv" => csv.as_bytes().to_vec(),
+            "recording.npy" => npy.clone(),
+            _ => json_text.as_bytes().to_vec(),
+        })
+    })?;
     eprintln!(
         "{n} samples at {} Hz: {} {} {} at {} rpm, SNR {}",
         rec.sample_rate_hz,
-        truth.fault_type.name(),
-        num(truth.severity),
-        truth.unit,
+        meta["truth"]["fault_type"].as_str().unwrap_or(""),
+        num(meta["truth"]["severity"].as_f64().unwrap_or(0.0)),
+        meta["truth"]["unit"].as_str().unwrap_or(""),
         args.speed,
-        settings.snr_db.map_or("none".into(), |s| format!("{s} dB"))
+        request.snr_db.map_or("none".into(), |s| format!("{s} dB"))
     );
     eprintln!("wrote {}", out.display());
     Ok(())

@@ -39,6 +39,7 @@ from .results import (
     StiffnessResult,
     StudyLeg,
 )
+from .diagnosis import Diagnosis, Recording, diagnose, synth
 from .scenario import Scenario
 from .sweep import read_sweep, sweep, sweep_export, sweep_merge, sweep_status
 
@@ -56,6 +57,10 @@ __all__ = [
     "evolve",
     "indicators",
     "severity_study",
+    "synth",
+    "diagnose",
+    "Recording",
+    "Diagnosis",
     "sweep",
     "sweep_status",
     "sweep_merge",

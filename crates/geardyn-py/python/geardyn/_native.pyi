@@ -79,6 +79,34 @@ def severity_study(
     seed: int,
     severities: Optional[npt.NDArray[np.float64]],
 ) -> Dict[str, Any]: ...
+def synth(
+    scenario: Scenario,
+    crack_pct: Optional[float],
+    spall_mm: Optional[float],
+    tooth: int,
+    speed_rpm: float,
+    snr_db: Optional[float],
+    seed: int,
+    duration_s: float,
+    sample_rate_hz: float,
+    speed_drift_pct: float,
+    speed_fluctuation_pct: float,
+    fluctuation_period_s: float,
+    tacho_ppr: int,
+    housing: str,
+) -> Dict[str, Any]: ...
+def diagnose(
+    scenario: Scenario,
+    signal: npt.NDArray[np.float64],
+    fs_hz: float,
+    tacho: Optional[npt.NDArray[np.float64]],
+    speed_rpm: Optional[float],
+    tacho_ppr: int,
+    cache: Optional[str],
+    use_cache: bool,
+    signal_name: str,
+    channel: str,
+) -> Dict[str, Any]: ...
 def sweep_create(
     store: str,
     grid_toml: str,

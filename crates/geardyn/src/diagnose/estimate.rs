@@ -28,17 +28,41 @@
 //! section. `phi` is integrated out with a uniform prior by Laplace's
 //! method (`(1/2pi) int e^{G/sigma^2} dphi ~ e^{G*/sigma^2} sqrt(2 pi sigma^2 / |G''|) / 2pi`,
 //! capped at the maximum's value); the healthy signature has no sidebands,
-//! so `G` does not depend on `phi` and no such term arises. The noise level
-//! is `sigma^2 = max(s^2, RSS_min / (K - H (p + 1) - 1))`: the scatter of the
-//! records ([`MeasuredOrders`]) or the best candidate's residual per degree
-//! of freedom (`K` orders, `H` gain polynomials of `p + 1` terms and `phi`) when that is larger, so a
-//! model error beyond the noise (a path that varies within a band, a speed
-//! error, the model's own approximations) widens the posterior instead of
-//! making it overconfident (the reduced-chi-square scaling of weighted
-//! least squares; Bevington and Robinson, *Data Reduction and Error
-//! Analysis*, 3rd ed., 2003, sec. 8.1). A small speed error moves the
-//! orders' frequencies through the path by its fraction, which the gains
-//! absorb at each harmonic.
+//! so `G` does not depend on `phi` and no such term arises. The
+//! probabilities of the fault types take the noise as the records' scatter
+//! `s^2` ([`MeasuredOrders`]); the severity's posterior adds the model
+//! discrepancy below. A small speed error moves the orders' frequencies
+//! through the path by its fraction, which the gains absorb at each
+//! harmonic.
+//!
+//! # Model discrepancy
+//! The likelihood above leaves out what the model cannot follow: the
+//! unknown housing's gain across a band beyond the gain polynomial, the
+//! model's own approximations. The severity's likelihood states it as
+//! extra noise per band,
+//!
+//! ```text
+//! sigma_h^2 = s^2 + kappa d_h^2,   d_h^2 = max(0, RSS*_h / nu_h - s^2),
+//! log L = -sum_h RSS_h / sigma_h^2 + ln( sqrt(2 pi / |sum_h G_h'' / sigma_h^2|) / 2 pi )
+//! ```
+//!
+//! with `RSS*_h` the best candidate's (the smallest `RSS`) residual in band
+//! `h` and `nu_h = 2 w + 1 - (p + 1) - 1 / H` its degrees of freedom (the
+//! band's orders less its gain coefficients and its share of `phi`): `d_h^2`
+//! is the residual's variance per order beyond the noise, the reduced
+//! chi-square of weighted least squares per band (Bevington and Robinson,
+//! *Data Reduction and Error Analysis*, 3rd ed., 2003, sec. 8.1). With
+//! `kappa = 1` the discrepancy counts as independent noise of that power;
+//! but it is one structured error (smooth across the band), which moves the
+//! severity more than independent noise of its power would, so the factor
+//! `kappa >= 1` (one per fault family, [`EstimateSettings::discrepancy_factor_crack`]) is calibrated on
+//! the library's own signatures through perturbed housings
+//! ([`calibrate_discrepancy`](super::calibrate_discrepancy); the
+//! diagnosis of `geardyn_scenario` uses it). Assumptions: the discrepancy is
+//! independent between bands and the same at every candidate (the best
+//! fit's stands for all); the angle `phi` is the one of the unweighted fit.
+//! Where the noise dominates (`RSS*_h / nu_h ~ s^2`) the likelihood is the
+//! noise's alone.
 //!
 //! # Gain polynomial
 //! A real housing's gain varies within a band (a resonance near a mesh
@@ -65,8 +89,8 @@
 //! noise level `s^2` (what the measurement's noise allows; a model error
 //! in the shape of a fault's signature is no evidence that the pair is
 //! healthy: a healthy recording has no sidebands, and its best fit leaves
-//! only the noise), the severity's posterior at `sigma^2` (widened by the
-//! model error). The prior is 1/3 on each fault type and, within crack and spall, uniform
+//! only the noise), the severity's posterior at `sigma_h^2` (widened by the
+//! model discrepancy). The prior is 1/3 on each fault type and, within crack and spall, uniform
 //! over the severity grid: the library's severities with
 //! `interpolation_steps - 1` points between each two (and between healthy,
 //! severity 0, and the first), the signature there the linear interpolation
@@ -84,7 +108,7 @@ use std::f64::consts::TAU;
 use super::library::{FaultType, SignatureLibrary};
 use super::measured::MeasuredOrders;
 use crate::error::{Error, Result};
-use crate::sensor::HousingPath;
+use crate::sensor::{ForceOrders, HousingPath};
 
 /// Settings of the estimate.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -99,17 +123,41 @@ pub struct EstimateSettings {
     pub gain_degree: usize,
     /// The same for the fault types' probabilities.
     pub detection_gain_degree: usize,
+    /// `kappa` of the cracks, the model discrepancy's factor (module
+    /// documentation): 1 takes the best fit's residual beyond the noise as
+    /// independent noise; the diagnosis uses the library's calibration
+    /// ([`calibrate_discrepancy`](super::calibrate_discrepancy)).
+    pub discrepancy_factor_crack: f64,
+    /// `kappa` of the spalls.
+    pub discrepancy_factor_spall: f64,
+    /// How the best fit's residual sets the discrepancy of each band.
+    pub discrepancy_pooling: DiscrepancyPooling,
+}
+
+/// How the model discrepancy `d_h^2` is estimated (module documentation).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DiscrepancyPooling {
+    /// From each band's own residual: a band the model fits badly weighs
+    /// less.
+    Band,
+    /// From the residual of all bands pooled: every band keeps its weight.
+    Global,
 }
 
 impl Default for EstimateSettings {
     /// 8 mesh harmonics, 5 grid points per library step, a quadratic gain
-    /// in each band for the severity, a constant one for the types.
+    /// in each band for the severity, a constant one for the types,
+    /// discrepancy factors of 1 pooled over the bands.
     fn default() -> Self {
         EstimateSettings {
             max_mesh_harmonics: 8,
             interpolation_steps: 5,
             gain_degree: 2,
             detection_gain_degree: 0,
+            discrepancy_factor_crack: 1.0,
+            discrepancy_factor_spall: 1.0,
+            discrepancy_pooling: DiscrepancyPooling::Global,
         }
     }
 }
@@ -192,32 +240,48 @@ pub struct Estimate {
     pub bands: Vec<(usize, usize)>,
     /// Records' noise variance per order `s^2`.
     pub noise_variance_records: f64,
-    /// The `sigma^2` used.
+    /// The mean over the bands of the `sigma_h^2` of `fault_type` (the
+    /// crack's for healthy).
     pub noise_variance: f64,
+    /// `sigma_h^2` of each band: the records' noise and the model
+    /// discrepancy (of `fault_type`, the crack's for healthy).
+    pub band_noise_variance: Vec<f64>,
 }
 
 /// A candidate's template and fit.
-struct Fit {
+pub(super) struct Fit {
     /// Residual at the best angle.
-    rss: f64,
+    pub(super) rss: f64,
     /// `|G''|` there.
-    curvature: f64,
+    pub(super) curvature: f64,
     /// The best angle.
-    phase: f64,
+    pub(super) phase: f64,
     /// The fitted orders.
-    fitted: Vec<Complex64>,
+    pub(super) fitted: Vec<Complex64>,
+    /// The residual of each band at the best angle.
+    pub(super) band_rss: Vec<f64>,
+    /// `G_h''` of each band there (the sum is `-curvature` at a maximum).
+    pub(super) band_curvature: Vec<f64>,
 }
 
 /// `G(phi)` and `G''(phi)` from `R_d`, `d = -D..=D` (index `d + D`).
+///
+/// `R_{-d} = conj(R_d)` (the weights are symmetric), so
+/// `G = Re R_0 + 2 Re sum_{d>0} R_d e^{i d phi}`; the powers `e^{i d phi}`
+/// by the recurrence `e^{i d phi} = e^{i (d-1) phi} e^{i phi}` (one `sin`/`cos`
+/// per angle; the rounding grows as `d` times the unit roundoff).
 fn g_eval(r: &[Complex64], phi: f64) -> (f64, f64) {
     let dd = (r.len() - 1) / 2;
-    let (mut g, mut g2) = (0.0, 0.0);
-    for (i, c) in r.iter().enumerate() {
-        let d = i as f64 - dd as f64;
-        let e = Complex64::from_polar(1.0, d * phi);
-        let v = (c * e).re;
+    let step = Complex64::from_polar(1.0, phi);
+    let mut e = step;
+    let mut g = r[dd].re;
+    let mut g2 = 0.0;
+    for (d, c) in r[dd + 1..].iter().enumerate() {
+        let d = (d + 1) as f64;
+        let v = 2.0 * (c * e).re;
         g += v;
         g2 -= d * d * v;
+        e *= step;
     }
     (g, g2)
 }
@@ -293,7 +357,7 @@ fn invert_spd(g: &[Vec<f64>]) -> Vec<Vec<f64>> {
     inv
 }
 
-fn fit_template(
+pub(super) fn fit_template(
     x: &[Complex64],
     s: Vec<Complex64>,
     bands: &[(usize, usize)],
@@ -302,27 +366,35 @@ fn fit_template(
 ) -> Fit {
     let w = (z - 1) / 2;
     let dd = 2 * w;
-    let mut r = vec![Complex64::new(0.0, 0.0); 2 * dd + 1];
-    let mut ex = 0.0;
+    let zero = Complex64::new(0.0, 0.0);
+    // R_d per band for d = -D..=D (only d >= 0 is filled and read: R_{-d} =
+    // conj(R_d)), and their sum.
+    let mut r = vec![zero; 2 * dd + 1];
+    let mut r_bands = Vec::with_capacity(bands.len());
+    let mut ex_bands = Vec::with_capacity(bands.len());
     let mut weights = Vec::with_capacity(bands.len());
     for &(lo, hi) in bands {
-        ex += (lo..=hi).map(|k| x[k].norm_sqr()).sum::<f64>();
+        ex_bands.push((lo..=hi).map(|k| x[k].norm_sqr()).sum::<f64>());
         let power: Vec<f64> = (lo..=hi).map(|k| s[k].norm_sqr()).collect();
         if power.iter().sum::<f64>() <= 0.0 {
             weights.push(None);
+            r_bands.push(None);
             continue;
         }
         let wts = band_weights(&power, w, degree);
         let p: Vec<Complex64> = (lo..=hi).map(|k| x[k] * s[k].conj()).collect();
+        let mut rb = vec![zero; 2 * dd + 1];
         for (a, pa) in p.iter().enumerate() {
-            for (b, pb) in p.iter().enumerate() {
-                // d = m_a - m_b
-                let d = a as isize - b as isize;
-                r[(d + dd as isize) as usize] += pa * pb.conj() * wts[b][a];
+            for (b, pb) in p.iter().enumerate().take(a + 1) {
+                // d = m_a - m_b >= 0: R_d = sum_{a - b = d} P_a conj(P_b) W(b, a)
+                rb[a - b + dd] += pa * pb.conj() * wts[b][a];
             }
         }
+        r.iter_mut().zip(&rb).for_each(|(t, v)| *t += v);
+        r_bands.push(Some(rb));
         weights.push(Some(wts));
     }
+    let ex: f64 = ex_bands.iter().sum();
     let grid = 16 * (dd + 1);
     let (mut best_phi, mut best_g) = (0.0, f64::NEG_INFINITY);
     for i in 0..grid {
@@ -346,15 +418,21 @@ fn fit_template(
         }
     }
     let phi = 0.5 * (a + b);
-    let (g, g2) = g_eval(&r, phi);
+    let (g, _) = g_eval(&r, phi);
     let (phase, g) = if g >= best_g {
         (phi, g)
     } else {
         (best_phi, best_g)
     };
+    let (mut band_rss, mut band_curvature) = (Vec::new(), Vec::new());
+    for (rb, e) in r_bands.iter().zip(&ex_bands) {
+        let (gh, g2h) = rb.as_ref().map_or((0.0, 0.0), |rb| g_eval(rb, phase));
+        band_rss.push((e - gh).max(0.0));
+        band_curvature.push(g2h);
+    }
     // The fitted orders at the best angle: c = Gram^-1 v per band, applied
     // through the weights: X^_k = S_k e^{-i k phi} sum_a W(m_k, a) P_a e^{i k_a phi}.
-    let mut fitted = vec![Complex64::new(0.0, 0.0); x.len()];
+    let mut fitted = vec![zero; x.len()];
     for (&(lo, hi), wts) in bands.iter().zip(&weights) {
         let Some(wts) = wts else { continue };
         let v: Vec<Complex64> = (lo..=hi)
@@ -367,10 +445,133 @@ fn fit_template(
     }
     Fit {
         rss: (ex - g).max(0.0),
-        curvature: g2.abs(),
+        curvature: band_curvature.iter().sum::<f64>().abs(),
         phase: phase.rem_euclid(TAU),
         fitted,
+        band_rss,
+        band_curvature,
     }
+}
+
+/// The bands `(h Z - w, h Z + w)` of the mesh harmonics `h = 1..` whose
+/// band ends at or below `k_max`, at most `max_harmonics`.
+pub(super) fn mesh_bands(z: usize, k_max: usize, max_harmonics: usize) -> Vec<(usize, usize)> {
+    let w = (z - 1) / 2;
+    let harmonics = ((k_max.saturating_sub(w)) / z).min(max_harmonics);
+    (1..=harmonics).map(|h| (h * z - w, h * z + w)).collect()
+}
+
+/// The candidates `(fault, severity, template)`: the healthy signature's
+/// template, then for each type of `types` the library's signatures and
+/// `steps - 1` linear interpolations between each two neighbours (the
+/// first from healthy, severity 0). `leave_out` (an index into
+/// `library.signatures`) drops that signature: its two neighbours are then
+/// joined by `2 steps - 1` interpolations, so the grid stays even.
+pub(super) fn candidates(
+    library: &SignatureLibrary,
+    template: &dyn Fn(&ForceOrders) -> Vec<Complex64>,
+    steps: usize,
+    types: &[FaultType],
+    leave_out: Option<usize>,
+) -> Result<Vec<(FaultType, f64, Vec<Complex64>)>> {
+    let healthy = library
+        .healthy()
+        .ok_or_else(|| Error::invalid("library", "no healthy", "needs one"))?;
+    let s_h = template(&healthy.forces);
+    let mut cands = vec![(FaultType::Healthy, 0.0, s_h.clone())];
+    for &f in types {
+        let mut prev = (0.0, s_h.clone());
+        let mut span = 1;
+        for (idx, sig) in library.signatures.iter().enumerate() {
+            if sig.fault != f {
+                continue;
+            }
+            if Some(idx) == leave_out {
+                span += 1;
+                continue;
+            }
+            let cur = (sig.severity, template(&sig.forces));
+            let n = steps * span;
+            for i in 1..=n {
+                let t = i as f64 / n as f64;
+                let s: Vec<Complex64> = prev
+                    .1
+                    .iter()
+                    .zip(&cur.1)
+                    .map(|(a, b)| a * (1.0 - t) + b * t)
+                    .collect();
+                cands.push((f, prev.0 + t * (cur.0 - prev.0), s));
+            }
+            prev = cur;
+            span = 1;
+        }
+    }
+    Ok(cands)
+}
+
+/// Degrees of freedom per band of the best fit's residual: `2 w + 1`
+/// orders less the `degree + 1` gain coefficients and the band's share of
+/// the one angle `phi`.
+pub(super) fn band_dof(z: usize, degree: usize, harmonics: usize) -> f64 {
+    let w = (z - 1) / 2;
+    ((2 * w + 1) as f64 - (degree + 1) as f64 - 1.0 / harmonics.max(1) as f64).max(1.0)
+}
+
+/// The model-discrepancy variances per order of each band,
+/// `sigma_h^2 = s^2 + kappa max(0, RSS*_h / nu_h - s^2)` (module
+/// documentation), from the best fit's band residuals `best_band_rss`; with
+/// [`DiscrepancyPooling::Global`] the residual of all bands pooled,
+/// `d^2 = max(0, sum_h RSS*_h / (H nu) - s^2)`, the same in every band.
+pub(super) fn band_variances(
+    best_band_rss: &[f64],
+    s2: f64,
+    kappa: f64,
+    nu: f64,
+    pooling: DiscrepancyPooling,
+) -> Vec<f64> {
+    let pooled = best_band_rss.iter().sum::<f64>() / (nu * best_band_rss.len().max(1) as f64);
+    best_band_rss
+        .iter()
+        .map(|r| {
+            let per_order = match pooling {
+                DiscrepancyPooling::Band => r / nu,
+                DiscrepancyPooling::Global => pooled,
+            };
+            (s2 + kappa * (per_order - s2).max(0.0)).max(f64::MIN_POSITIVE)
+        })
+        .collect()
+}
+
+/// The severity's log likelihood of a candidate at the band variances
+/// `var`: `-sum_h RSS_h / sigma_h^2`, for a fault the Laplace term of the
+/// angle at the weighted curvature `|sum_h G_h'' / sigma_h^2|` (capped at
+/// the maximum's value) and `penalty`.
+pub(super) fn severity_log_likelihood(
+    fault: FaultType,
+    fit: &Fit,
+    var: &[f64],
+    penalty: f64,
+) -> f64 {
+    let mut ll: f64 = -fit
+        .band_rss
+        .iter()
+        .zip(var)
+        .map(|(r, v)| r / v)
+        .sum::<f64>();
+    if fault != FaultType::Healthy {
+        let c = fit
+            .band_curvature
+            .iter()
+            .zip(var)
+            .map(|(g, v)| g / v)
+            .sum::<f64>()
+            .abs();
+        if c > 0.0 {
+            ll += (0.5 * (TAU / c).ln() - TAU.ln()).min(0.0);
+        }
+        ll -= penalty;
+    }
+    ll
 }
 
 /// Matches `measured` (a TSA's orders at the mean speed `speed_rpm`) to the
@@ -405,7 +606,8 @@ pub fn estimate(
     let k_max = max_order
         .min(lib_max.saturating_sub(1))
         .min(measured.orders.len() - 1);
-    let harmonics = ((k_max.saturating_sub(w)) / z).min(settings.max_mesh_harmonics);
+    let bands = mesh_bands(z, k_max, settings.max_mesh_harmonics);
+    let harmonics = bands.len();
     if harmonics == 0 {
         return Err(Error::invalid(
             "sample_rate_hz",
@@ -413,7 +615,24 @@ pub fn estimate(
             format!("the diagnosis needs at least the first mesh harmonic and its sidebands (orders up to {})", z + w),
         ));
     }
-    let bands: Vec<(usize, usize)> = (1..=harmonics).map(|h| (h * z - w, h * z + w)).collect();
+    for (name, k) in [
+        (
+            "discrepancy_factor_crack",
+            settings.discrepancy_factor_crack,
+        ),
+        (
+            "discrepancy_factor_spall",
+            settings.discrepancy_factor_spall,
+        ),
+    ] {
+        if !(k.is_finite() && k >= 1.0) {
+            return Err(Error::invalid(
+                name,
+                k,
+                "must be a finite number of at least 1",
+            ));
+        }
+    }
     let x = &measured.orders;
     if x.iter().any(|c| !(c.re.is_finite() && c.im.is_finite())) {
         return Err(Error::invalid(
@@ -422,36 +641,18 @@ pub fn estimate(
             "every sample must be finite",
         ));
     }
-    let accel = |f: &crate::sensor::ForceOrders| {
+    let accel = |f: &ForceOrders| {
         let mut a = f.acceleration(path, speed_rpm);
         a.resize(x.len().max(a.len()), Complex64::new(0.0, 0.0));
         a
     };
-    let healthy = library
-        .healthy()
-        .ok_or_else(|| Error::invalid("library", "no healthy", "needs one"))?;
-    let s_h = accel(&healthy.forces);
-    // Candidates: (fault, severity, template).
-    let mut cands: Vec<(FaultType, f64, Vec<Complex64>)> =
-        vec![(FaultType::Healthy, 0.0, s_h.clone())];
-    for f in [FaultType::Crack, FaultType::Spall] {
-        let mut prev = (0.0, s_h.clone());
-        for sig in library.of(f) {
-            let cur = (sig.severity, accel(&sig.forces));
-            let n = settings.interpolation_steps;
-            for i in 1..=n {
-                let t = i as f64 / n as f64;
-                let s: Vec<Complex64> = prev
-                    .1
-                    .iter()
-                    .zip(&cur.1)
-                    .map(|(a, b)| a * (1.0 - t) + b * t)
-                    .collect();
-                cands.push((f, prev.0 + t * (cur.0 - prev.0), s));
-            }
-            prev = cur;
-        }
-    }
+    let cands = candidates(
+        library,
+        &accel,
+        settings.interpolation_steps,
+        &[FaultType::Crack, FaultType::Spall],
+        None,
+    )?;
     let (deg, deg_detect) = (settings.gain_degree, settings.detection_gain_degree);
     let (fits, detect): (Vec<(FaultType, f64, Fit)>, Vec<Fit>) = {
         use rayon::prelude::*;
@@ -463,24 +664,45 @@ pub fn estimate(
                 let fit = fit_template(x, s, &bands, z, deg);
                 let d = d.unwrap_or_else(|| Fit {
                     fitted: Vec::new(),
+                    band_rss: fit.band_rss.clone(),
+                    band_curvature: fit.band_curvature.clone(),
                     ..fit
                 });
                 ((f, sev, fit), d)
             })
             .unzip()
     };
-    let k_bins = bands.len() * (2 * w + 1);
-    let rss_min = fits.iter().map(|f| f.2.rss).fold(f64::INFINITY, f64::min);
-    let dof = (k_bins.saturating_sub(harmonics * (settings.gain_degree + 1) + 1)).max(1) as f64;
-    let sigma2 = measured
-        .noise_variance
-        .max(rss_min / dof)
-        .max(f64::MIN_POSITIVE);
+    // The severity's noise: the records' scatter and the model discrepancy
+    // of each band from the best fit's residual there.
+    let best = fits
+        .iter()
+        .min_by(|a, b| a.2.rss.total_cmp(&b.2.rss))
+        .map(|f| &f.2)
+        .ok_or_else(|| Error::invalid("library", "no candidates", "needs signatures"))?;
+    let sigma2_noise = measured.noise_variance.max(f64::MIN_POSITIVE);
+    let var_of = |kappa: f64| {
+        band_variances(
+            &best.band_rss,
+            measured.noise_variance,
+            kappa,
+            band_dof(z, deg, harmonics),
+            settings.discrepancy_pooling,
+        )
+    };
+    // Each fault family its own factor; the healthy candidate (no severity)
+    // the crack's.
+    let (var_crack, var_spall) = (
+        var_of(settings.discrepancy_factor_crack),
+        var_of(settings.discrepancy_factor_spall),
+    );
+    let var_for = |f: FaultType| match f {
+        FaultType::Spall => &var_spall,
+        _ => &var_crack,
+    };
     // Akaike's penalty for the gain polynomial's terms beyond the constant,
     // which only a signature with sidebands can use: 1 per real parameter,
     // 2 per complex coefficient.
     let penalty = |degree: usize| 2.0 * (harmonics * degree) as f64;
-    let sigma2_noise = measured.noise_variance.max(f64::MIN_POSITIVE);
     let log_l = |f: FaultType, fit: &Fit, s2: f64, degree: usize| -> f64 {
         let mut ll = -fit.rss / s2;
         if f != FaultType::Healthy {
@@ -497,7 +719,7 @@ pub fn estimate(
         out_fits.push(CandidateFit {
             fault: *f,
             severity: *sev,
-            log_likelihood: log_l(*f, fit, sigma2, deg),
+            log_likelihood: severity_log_likelihood(*f, fit, var_for(*f), penalty(deg)),
             log_likelihood_noise: log_l(*f, dfit, sigma2_noise, deg_detect),
             rss: fit.rss,
             phase_rad: fit.phase,
@@ -505,7 +727,6 @@ pub fn estimate(
     }
     let max_of =
         |g: &dyn Fn(&CandidateFit) -> f64| out_fits.iter().map(g).fold(f64::NEG_INFINITY, f64::max);
-    let lmax = max_of(&|c| c.log_likelihood);
     let lmax_noise = max_of(&|c| c.log_likelihood_noise);
     let mean_l = |f: FaultType| {
         let v: Vec<f64> = out_fits
@@ -552,10 +773,15 @@ pub fn estimate(
         .max_by(|a, b| probabilities.of(*a).total_cmp(&probabilities.of(*b)))
         .unwrap_or(FaultType::Healthy);
     let severity_of = |f: FaultType| -> SeverityEstimate {
+        let lmax_f = out_fits
+            .iter()
+            .filter(|c| c.fault == f)
+            .map(|c| c.log_likelihood)
+            .fold(f64::NEG_INFINITY, f64::max);
         let pts: Vec<(f64, f64)> = out_fits
             .iter()
             .filter(|c| c.fault == f)
-            .map(|c| (c.severity, (c.log_likelihood - lmax).exp()))
+            .map(|c| (c.severity, (c.log_likelihood - lmax_f).exp()))
             .collect();
         posterior_quantiles(&pts, f.unit())
     };
@@ -595,14 +821,15 @@ pub fn estimate(
         best_fit_orders,
         bands,
         noise_variance_records: measured.noise_variance,
-        noise_variance: sigma2,
+        noise_variance: var_for(fault_type).iter().sum::<f64>() / harmonics as f64,
+        band_noise_variance: var_for(fault_type).clone(),
     })
 }
 
 /// Median and 5 %, 95 % quantiles of a posterior given at evenly spaced
 /// grid points `(severity, weight)` in increasing severity, each the centre
 /// of a cell of equal width, the density constant over each cell.
-fn posterior_quantiles(pts: &[(f64, f64)], unit: &str) -> SeverityEstimate {
+pub(super) fn posterior_quantiles(pts: &[(f64, f64)], unit: &str) -> SeverityEstimate {
     let n = pts.len();
     let total: f64 = pts.iter().map(|p| p.1).sum();
     let q = |p: f64| -> f64 {
@@ -710,6 +937,25 @@ mod tests {
         assert!((rss - fit.rss).abs() < 1e-9 * rss, "{rss} {}", fit.rss);
         // More freedom never fits worse.
         assert!(fit.rss <= fit_template(&x, s, &bands, z, 0).rss + 1e-12);
+    }
+
+    #[test]
+    fn discrepancy_variances_follow_their_formula() {
+        // Band residuals per order 4, 1 and 0.25 (nu = 10) over s^2 = 1.
+        let rss = [40.0, 10.0, 2.5];
+        let band = band_variances(&rss, 1.0, 3.0, 10.0, DiscrepancyPooling::Band);
+        // s^2 + kappa max(0, r/nu - s^2): 1 + 3 * 3, 1 + 0, 1 + 0.
+        assert_eq!(band, vec![10.0, 1.0, 1.0]);
+        // Pooled: (40 + 10 + 2.5) / 30 = 1.75 per order, 1 + 3 * 0.75.
+        let global = band_variances(&rss, 1.0, 3.0, 10.0, DiscrepancyPooling::Global);
+        for v in global {
+            assert!((v - 3.25).abs() < 1e-12, "{v}");
+        }
+        // Without noise the variance is kappa times the residual's.
+        assert_eq!(
+            band_variances(&rss, 0.0, 2.0, 10.0, DiscrepancyPooling::Band),
+            vec![8.0, 2.0, 0.5]
+        );
     }
 
     #[test]

@@ -11,18 +11,26 @@
 //!   cracks and of spalls at one speed ([`Signature`], [`FaultType`]);
 //! - [`estimate`]: the match with the transfer path's gain and phase per
 //!   mesh harmonic, the fault's angle and the noise level as nuisance
-//!   parameters, and the posterior over type and severity ([`Estimate`]).
+//!   parameters, and the posterior over type and severity ([`Estimate`]);
+//! - [`calibrate_discrepancy`]: the model discrepancy's factor from the
+//!   library's own signatures through perturbed housings.
 //!
 //! The scenario crate builds the library from a scenario and caches it; the
 //! front ends read files and write the summary.
 
+mod calibrate;
 mod estimate;
 mod library;
 mod measured;
 mod tacho;
 
+pub use self::calibrate::{
+    calibrate_discrepancy, perturbed_housings, CalibrationTrial, DiscrepancyCalibration,
+    MAX_DISCREPANCY_FACTOR,
+};
 pub use self::estimate::{
-    estimate, CandidateFit, Estimate, EstimateSettings, Probabilities, SeverityEstimate,
+    estimate, CandidateFit, DiscrepancyPooling, Estimate, EstimateSettings, Probabilities,
+    SeverityEstimate,
 };
 pub use self::library::{FaultType, Signature, SignatureLibrary};
 pub use self::measured::{MeasuredOrders, MIN_REVOLUTIONS};
