@@ -275,7 +275,13 @@ fn an_interrupted_synth_leaves_the_whole_set_or_nothing() {
     let bin = assert_cmd::cargo::cargo_bin("geardyn");
     let mut interrupted = 0;
     for attempt in 0..3 {
-        let _ = std::fs::remove_dir_all(&out);
+        // The last attempt's folder and any staging folder a kill left.
+        for e in std::fs::read_dir(dir.path())
+            .unwrap()
+            .filter_map(|e| e.ok())
+        {
+            let _ = std::fs::remove_dir_all(e.path());
+        }
         let mut child = std::process::Command::new(&bin)
             .args(["synth", "--fs", "50000", "--duration", "8", "--seed"])
             .arg((attempt + 1).to_string())
