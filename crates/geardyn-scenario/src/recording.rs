@@ -541,8 +541,9 @@ mod tests {
         std::fs::create_dir_all(&root).unwrap();
         let dir = root.join("rec");
         let names = ["a.wav", "a.csv", "a.json"];
-        let content =
-            |tag: &str| move |n: &str| -> Result<Vec<u8>> { Ok(format!("{tag} {n}").into_bytes()) };
+        fn content(tag: &'static str) -> impl FnMut(&str) -> Result<Vec<u8>> {
+            move |n| Ok(format!("{tag} {n}").into_bytes())
+        }
         write_set(&dir, &names, content("one")).unwrap();
         let read = |n: &str| std::fs::read_to_string(dir.join(n)).unwrap();
         assert_eq!(read("a.json"), "one a.json");
