@@ -8,3 +8,4 @@ mod brute;
 mod duffing;
 mod gear;
 mod ks;
+mod ns;
