@@ -120,3 +120,69 @@ fn basins_writes_the_map_and_the_attractors() {
         assert!(out.join(f).exists(), "{f}");
     }
 }
+
+/// A map stopped after 5 of its 12 rows (exit 130, as Ctrl-C) keeps those
+/// rows and writes no map; a rerun without --resume is refused; with
+/// --resume it computes the rest, and its map and attractor list equal an
+/// uninterrupted run's byte for byte; the store is then removed.
+#[test]
+fn an_interrupted_basin_map_resumes_with_its_rows_kept() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (dir.path().join("a"), dir.path().join("b"));
+    let args = |out: &std::path::Path| {
+        vec![
+            "basins".to_string(),
+            "--speed".into(),
+            "4500".into(),
+            "--grid".into(),
+            "12".into(),
+            "--threads".into(),
+            "1".into(),
+            "--out".into(),
+            out.to_str().unwrap().into(),
+        ]
+    };
+    let run = |extra: &[&str], out: &std::path::Path| {
+        let mut v = args(out);
+        v.extend(extra.iter().map(|s| s.to_string()));
+        Command::cargo_bin("geardyn").unwrap().args(v).assert()
+    };
+    let stopped = run(&["--stop-after-rows", "5"], &a).code(130);
+    let err = String::from_utf8_lossy(&stopped.get_output().stderr).into_owned();
+    assert!(
+        err.contains("rows kept") && err.contains("--resume"),
+        "{err}"
+    );
+    let rows = std::fs::read_dir(a.join(".basins-partial/rows"))
+        .unwrap()
+        .count();
+    assert!((5..12).contains(&rows), "{rows} rows kept");
+    assert!(!a.join("basins.csv").exists());
+    let refused = run(&[], &a).code(2);
+    let err = String::from_utf8_lossy(&refused.get_output().stderr).into_owned();
+    assert!(err.contains("--resume") && err.contains("--force"), "{err}");
+    let resumed = run(&["--resume"], &a).success();
+    let err = String::from_utf8_lossy(&resumed.get_output().stderr).into_owned();
+    assert!(err.contains(&format!("{rows} of 12 rows done")), "{err}");
+    run(&[], &b).success();
+    for f in ["basins.csv", "attractors.csv"] {
+        assert_eq!(
+            std::fs::read(a.join(f)).unwrap(),
+            std::fs::read(b.join(f)).unwrap(),
+            "{f}"
+        );
+    }
+    assert!(!a.join(".basins-partial").exists());
+    // Another speed cannot resume this store.
+    run(&["--stop-after-rows", "2"], &a).code(130);
+    let mut v = args(&a);
+    v[2] = "4600".into();
+    v.push("--resume".into());
+    let other = Command::cargo_bin("geardyn")
+        .unwrap()
+        .args(v)
+        .assert()
+        .code(2);
+    let err = String::from_utf8_lossy(&other.get_output().stderr).into_owned();
+    assert!(err.contains("other settings"), "{err}");
+}

@@ -84,7 +84,7 @@ fn the_tiny_report_is_complete_and_consistent() {
         } else {
             let name = p.file_name().unwrap().to_string_lossy();
             assert!(
-                name == "detail.png" || name == "phase3d.png",
+                name == "detail.png" || name == "phase3d.png" || name == "basins.png",
                 "only dense figures lose their SVG: {}",
                 p.display()
             );
@@ -244,6 +244,8 @@ fn the_tiny_report_is_complete_and_consistent() {
         "every figure is shown"
     );
 
+    check_orbits_section(&out, &html);
+
     // claims.json: every claim, a verdict from the rule, and its checks.
     let j: Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("claims.json")).unwrap()).unwrap();
@@ -356,4 +358,143 @@ fn the_tiny_report_is_complete_and_consistent() {
         "{err}"
     );
     assert!(!dir.path().join("other").exists());
+}
+
+/// The rows of a CSV as maps from column name to cell.
+fn csv_rows(p: &Path) -> Vec<std::collections::BTreeMap<String, String>> {
+    let text = std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+    let mut lines = text.lines();
+    let head: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+    lines
+        .map(|l| {
+            head.iter()
+                .cloned()
+                .zip(l.split(',').map(String::from))
+                .collect()
+        })
+        .collect()
+}
+
+/// The periodic-orbit section of the report: its files, and every fold of
+/// the period-1 branch inside a jump of the up/down sweeps that the same
+/// report ran (read from its sweep.csv and decided here, independently of
+/// the report's own rule): the fold lies between two consecutive sweep
+/// speeds across which one leg's largest delta jumps (by more than ten times
+/// its median change between neighbouring speeds) while the two legs agree
+/// at one end of the interval and differ at the other (the end of the
+/// hysteresis band).
+fn check_orbits_section(out: &Path, html: &str) {
+    let data = out.join("data/orbits_healthy");
+    for f in [
+        "branches.csv",
+        "bifurcation_points.csv",
+        "summary.json",
+        "sweep.csv",
+        "folds.json",
+        "basins/basins.csv",
+        "basins/attractors.csv",
+        "basins/summary.json",
+    ] {
+        assert!(data.join(f).is_file(), "data/orbits_healthy/{f}");
+    }
+    for f in ["continuation.png", "continuation.svg", "basins/basins.png"] {
+        assert!(
+            out.join("figures/orbits_healthy").join(f).is_file(),
+            "figures/orbits_healthy/{f}"
+        );
+    }
+    assert!(html.contains("id=\"orbits\""));
+
+    // The sweep, by leg, in increasing speed.
+    let sweep = csv_rows(&data.join("sweep.csv"));
+    let leg = |name: &str| -> Vec<(f64, f64)> {
+        let mut v: Vec<(f64, f64)> = sweep
+            .iter()
+            .filter(|r| r["leg"] == name)
+            .map(|r| {
+                (
+                    r["speed_rpm"].parse().unwrap(),
+                    r["delta_max_um"].parse().unwrap(),
+                )
+            })
+            .collect();
+        v.sort_by(|a, b| a.0.total_cmp(&b.0));
+        v
+    };
+    let (up, down) = (leg("up"), leg("down"));
+    assert!(up.len() > 10 && up.len() == down.len());
+    assert!(up.iter().zip(&down).all(|(a, b)| a.0 == b.0));
+    let median_change = |l: &[(f64, f64)]| {
+        let mut d: Vec<f64> = l.windows(2).map(|w| (w[1].1 - w[0].1).abs()).collect();
+        d.sort_by(f64::total_cmp);
+        d[d.len() / 2]
+    };
+    let (mu, md) = (median_change(&up), median_change(&down));
+    let folds: Vec<f64> = csv_rows(&data.join("bifurcation_points.csv"))
+        .iter()
+        .filter(|r| r["branch"] == "0" && r["kind"] == "fold")
+        .map(|r| r["parameter"].parse().unwrap())
+        .collect();
+    assert!(folds.len() >= 2, "the jump's two folds: {folds:?}");
+    let listed: Value =
+        serde_json::from_str(&std::fs::read_to_string(data.join("folds.json")).unwrap()).unwrap();
+    for (k, &f) in folds.iter().enumerate() {
+        let i = up
+            .windows(2)
+            .position(|w| w[0].0 <= f && f <= w[1].0)
+            .unwrap_or_else(|| panic!("fold {f} outside the sweep"));
+        let (s0, s1) = (up[i].0, up[i + 1].0);
+        let jump_up = (up[i + 1].1 - up[i].1).abs();
+        let jump_down = (down[i + 1].1 - down[i].1).abs();
+        let gap0 = (up[i].1 - down[i].1).abs();
+        let gap1 = (up[i + 1].1 - down[i + 1].1).abs();
+        println!(
+            "fold {f:.3} rpm in ({s0}, {s1}): jumps up {jump_up:.3} down {jump_down:.3} um (median changes {mu:.3} {md:.3}); leg gaps {gap0:.4} {gap1:.4} um"
+        );
+        assert!(
+            jump_up > 10.0 * mu || jump_down > 10.0 * md,
+            "fold {f}: no jump across ({s0}, {s1})"
+        );
+        let (lo, hi) = (gap0.min(gap1), gap0.max(gap1));
+        assert!(
+            hi > 1.0 && hi > 100.0 * lo,
+            "fold {f}: ({s0}, {s1}) does not end a hysteresis band (gaps {gap0}, {gap1} um)"
+        );
+        // The report lists it in that interval, and says so on the page.
+        let j = &listed["folds"][k];
+        assert!((j["rpm"].as_f64().unwrap() - f).abs() < 1e-6 * f, "{j}");
+        assert_eq!(j["in_jump"]["from"].as_f64(), Some(s0), "{j}");
+        assert_eq!(j["in_jump"]["to"].as_f64(), Some(s1), "{j}");
+        assert!(
+            html.contains(&format!("Fold at {f:.2} rpm"))
+                && html.contains(&format!("jump ({s0}, {s1}) rpm")),
+            "the page states fold {f:.2} in ({s0}, {s1})"
+        );
+    }
+
+    // The basin map: every cell labelled, the attractors listed with their
+    // starts, and the grid stated in the caption.
+    let summary: Value =
+        serde_json::from_str(&std::fs::read_to_string(data.join("basins/summary.json")).unwrap())
+            .unwrap();
+    let g = summary["grid"].as_u64().unwrap() as usize;
+    let speed = summary["speed_rpm"].as_f64().unwrap();
+    assert!(
+        speed > folds.iter().copied().fold(f64::INFINITY, f64::min)
+            && speed < folds.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        "the basin speed {speed} lies between the folds"
+    );
+    let cells = csv_rows(&data.join("basins/basins.csv"));
+    assert_eq!(cells.len(), g * g);
+    let atts = csv_rows(&data.join("basins/attractors.csv"));
+    assert!(!atts.is_empty());
+    for a in &atts {
+        let label = &a["attractor"];
+        let starts: usize = a["starts"].parse().unwrap();
+        assert_eq!(
+            cells.iter().filter(|c| &c["attractor"] == label).count(),
+            starts
+        );
+    }
+    assert!(html.contains(&format!("{g} x {g} grid")));
 }

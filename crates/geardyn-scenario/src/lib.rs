@@ -19,6 +19,7 @@
 //! - [`is_input_error`]: which errors are the user's input (CLI exit code 2,
 //!   a Python `ValueError`).
 
+pub mod basin_store;
 pub mod diagnose;
 pub mod faults;
 mod field;

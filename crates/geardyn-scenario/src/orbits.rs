@@ -130,3 +130,152 @@ pub fn default_basin_window(setup: &OrbitSetup<'_>, parameter: f64) -> Result<[(
     let rate = b * model.mesh_frequency();
     Ok([(-b, 2.0 * ds + b), (-rate, rate)])
 }
+
+/// The basin settings of a `grid x grid` map over the window `window`
+/// (`[delta range [m], rate range [m/s]]`) with at most `max_periods`
+/// forcing periods per start: 20 x 20 seeds of the catalogue whatever the
+/// grid (every `grid / 20`-th start in each direction, every start below
+/// 40 cells), the library's defaults otherwise
+/// ([`geardyn::orbits::BasinOptions`]). The one rule of the CLI, the report
+/// and the Python bindings.
+pub fn basin_options(
+    grid: usize,
+    window: [(f64, f64); 2],
+    max_periods: usize,
+) -> geardyn::orbits::BasinOptions {
+    geardyn::orbits::BasinOptions {
+        grid,
+        range_a: window[0],
+        range_b: window[1],
+        max_periods,
+        seed_stride: (grid / 20).max(1),
+        ..geardyn::orbits::BasinOptions::default()
+    }
+}
+
+/// Which leg of an up/down sweep jumps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Leg {
+    /// The sweep up in the parameter.
+    Up,
+    /// The sweep down.
+    Down,
+}
+
+/// A jump of a brute-force up/down sweep: the leg leaves the orbit it
+/// followed between two consecutive grid values.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct SweepJump {
+    /// The leg that jumps.
+    pub leg: Leg,
+    /// The grid value before the jump (the lower of the two).
+    pub from: f64,
+    /// The grid value after it (the higher).
+    pub to: f64,
+}
+
+/// Relative difference of the two legs' amplitudes above which they are on
+/// different motions (of the largest amplitude of either leg).
+pub const HYSTERESIS_TOL: f64 = 1e-2;
+
+/// The jumps of an up/down sweep over the increasing `grid`, from each leg's
+/// largest dynamic transmission error per grid value (`up[i]`, `down[i]` at
+/// `grid[i]`; NaN for a failed case).
+///
+/// Rule: the legs are on different motions at `grid[i]` when
+/// `|up[i] - down[i]| > HYSTERESIS_TOL * max |amplitude|`. Each maximal run
+/// `grid[a..=b]` of such values is a hysteresis band; the motions it holds
+/// coexist there and each leg leaves the band by a jump: across
+/// `(grid[b], grid[b + 1])` and across `(grid[a - 1], grid[a])`, assigned
+/// to the leg whose amplitude changes more across that interval (the up
+/// leg at the upper end of a hardening band). A band that reaches the end
+/// of the grid has no jump on that side. Sorted by `from`.
+pub fn sweep_jumps(grid: &[f64], up: &[f64], down: &[f64]) -> Vec<SweepJump> {
+    let n = grid.len().min(up.len()).min(down.len());
+    let scale = up[..n]
+        .iter()
+        .chain(&down[..n])
+        .filter(|v| v.is_finite())
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    let differ: Vec<bool> = (0..n)
+        .map(|i| (up[i] - down[i]).abs() > HYSTERESIS_TOL * scale)
+        .collect();
+    let leg_at = |i: usize| {
+        let du = (up[i + 1] - up[i]).abs();
+        let dd = (down[i + 1] - down[i]).abs();
+        if du.is_nan() || dd > du {
+            Leg::Down
+        } else {
+            Leg::Up
+        }
+    };
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < n {
+        if !differ[i] {
+            i += 1;
+            continue;
+        }
+        let a = i;
+        while i + 1 < n && differ[i + 1] {
+            i += 1;
+        }
+        let b = i;
+        if a > 0 {
+            out.push(SweepJump {
+                leg: leg_at(a - 1),
+                from: grid[a - 1],
+                to: grid[a],
+            });
+        }
+        if b + 1 < n {
+            out.push(SweepJump {
+                leg: leg_at(b),
+                from: grid[b],
+                to: grid[b + 1],
+            });
+        }
+        i += 1;
+    }
+    out
+}
+
+/// The jump of `jumps` whose interval holds `p` (ends included), if any.
+pub fn jump_holding(jumps: &[SweepJump], p: f64) -> Option<SweepJump> {
+    jumps.iter().copied().find(|j| j.from <= p && p <= j.to)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A hardening band: the up leg stays high to 5 and falls, the down leg
+    /// stays low down to 3 and rises.
+    #[test]
+    fn a_hysteresis_band_gives_one_jump_per_leg() {
+        let grid: Vec<f64> = (0..8).map(f64::from).collect();
+        let up = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 1.0, 0.9];
+        let down = [1.0, 2.0, 3.0, 1.5, 1.3, 1.2, 1.0, 0.9];
+        let j = sweep_jumps(&grid, &up, &down);
+        assert_eq!(
+            j,
+            vec![
+                SweepJump {
+                    leg: Leg::Down,
+                    from: 2.0,
+                    to: 3.0
+                },
+                SweepJump {
+                    leg: Leg::Up,
+                    from: 5.0,
+                    to: 6.0
+                }
+            ]
+        );
+        assert_eq!(jump_holding(&j, 5.5).map(|x| x.leg), Some(Leg::Up));
+        assert_eq!(jump_holding(&j, 4.0), None);
+        // No hysteresis: no jump, however steep the response.
+        assert!(sweep_jumps(&grid, &up, &up).is_empty());
+    }
+}

@@ -11,10 +11,12 @@ use anyhow::{bail, Result};
 use clap::Args;
 use geardyn::analysis::SweepMode;
 use geardyn::orbits::{
-    basins, diagram, BasinHooks, BasinMap, BasinOptions, BifurcationKind, Diagram, Multiplier,
-    StopReason,
+    basins, diagram, BasinHooks, BasinMap, BifurcationKind, Diagram, Multiplier, StopReason,
 };
-use geardyn_scenario::orbits::{continuation_options, default_basin_window, orbit_family};
+use geardyn_scenario::basin_store::BasinStore;
+use geardyn_scenario::orbits::{
+    basin_options, continuation_options, default_basin_window, orbit_family,
+};
 use geardyn_scenario::run::{speed_study, StudyHooks, StudySettings};
 use geardyn_scenario::write_atomic;
 use serde_json::json;
@@ -81,9 +83,18 @@ pub struct BasinsArgs {
     /// Worker threads (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
-    /// Output folder: basins.csv, attractors.csv, summary.json, basins.png/.svg.
+    /// Output folder: basins.csv, attractors.csv, summary.json, basins.png/.svg (finished rows are kept in OUT/.basins-partial until the map is done).
     #[arg(long, default_value = "basins")]
     pub out: PathBuf,
+    /// Continue the interrupted map in --out (the same scenario and settings): its finished rows are kept.
+    #[arg(long)]
+    pub resume: bool,
+    /// Discard an interrupted map in --out and start over.
+    #[arg(long)]
+    pub force: bool,
+    /// Stop (as if interrupted) once this many rows are stored (for tests).
+    #[arg(long, hide = true)]
+    pub stop_after_rows: Option<usize>,
     /// Faults (added to the scenario's [[fault]] tables).
     #[command(flatten)]
     pub faults: FaultFlags,
@@ -229,7 +240,12 @@ fn dashed(points: &[(f64, f64)], xr: f64, yr: f64) -> Vec<(f64, f64)> {
 
 /// The diagram over the brute-force points: per branch the largest and the
 /// smallest delta over the orbit, stable solid and unstable dashed.
-fn diagram_figure(d: &Diagram, brute: &[(f64, f64)], label: &str, range: (f64, f64)) -> Figure {
+pub(crate) fn diagram_figure(
+    d: &Diagram,
+    brute: &[(f64, f64)],
+    label: &str,
+    range: (f64, f64),
+) -> Figure {
     let mut fig = Figure::new("Periodic orbits: stable solid, unstable dashed")
         .x_label(label)
         .y_label("dynamic transmission error, extremes over the orbit [um]");
@@ -445,7 +461,10 @@ pub fn run_continuation(scenario: &Scenario, args: &ContinuationArgs) -> Result<
     Ok(())
 }
 
-fn write_continuation(
+/// Writes a diagram into `out`: branches.csv, bifurcation_points.csv,
+/// summary.json and continuation.png/.svg (the branches over the
+/// brute-force points `brute`: (parameter, delta [um])).
+pub(crate) fn write_continuation(
     out: &Path,
     d: &Diagram,
     brute: &[(f64, f64)],
@@ -489,12 +508,23 @@ fn write_continuation(
     Ok(())
 }
 
-/// The basin map of `args` (the library call alone; also the benchmark's).
-pub fn compute_basins(scenario: &Scenario, args: &BasinsArgs, progress: bool) -> Result<BasinMap> {
-    let faults = args.faults.faults(scenario)?;
+/// The basin map of `args` (the library call alone; also the benchmark's
+/// and the report's). With `resumable` the finished rows are kept in
+/// `args.out` as they complete ([`BasinStore`]), and an earlier
+/// interrupted run's rows are taken with `args.resume`; the caller removes
+/// the store once the map's files are written.
+/// `faults` replace the ones of `args` (the caller reads those with
+/// `args.faults.faults(scenario)`).
+pub fn compute_basins(
+    scenario: &Scenario,
+    faults: &[geardyn::faults::Fault],
+    args: &BasinsArgs,
+    progress: bool,
+    resumable: bool,
+) -> Result<(BasinMap, Option<BasinStore>)> {
     let setup = orbit_family(
         scenario,
-        &faults,
+        faults,
         None,
         None,
         (args.speed, args.speed * (1.0 + 1e-9)),
@@ -516,23 +546,58 @@ pub fn compute_basins(scenario: &Scenario, args: &BasinsArgs, progress: bool) ->
                 ))),
             }
         };
-    let opts = BasinOptions {
-        grid: args.grid,
-        range_a: pair(&args.delta_um, 1e-6, window[0], "delta-um")?,
-        range_b: pair(&args.rate_m_s, 1.0, window[1], "rate-m-s")?,
-        max_periods: args.max_periods,
-        seed_stride: (args.grid / 20).max(1),
-        ..BasinOptions::default()
-    };
+    let opts = basin_options(
+        args.grid,
+        [
+            pair(&args.delta_um, 1e-6, window[0], "delta-um")?,
+            pair(&args.rate_m_s, 1.0, window[1], "rate-m-s")?,
+        ],
+        args.max_periods,
+    );
     opts.validate()?;
     let bar = progress_bar(args.grid * args.grid, "basins");
     if !progress {
         bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
     }
     let on = || bar.inc(1);
+    // The store of finished rows, for `--resume` (the CLI's own runs only).
+    let (store, done) = if resumable {
+        let key = json!({
+            "scenario": toml::to_string(scenario)?,
+            "faults": faults,
+            "speed_rpm": args.speed,
+            "steps_per_mesh": args.steps_per_mesh,
+            "options": opts,
+        });
+        let (s, rows) = BasinStore::open(&args.out, &key, args.grid, args.resume, args.force)?;
+        let n = rows.iter().flatten().count();
+        if n > 0 {
+            eprintln!(
+                "basins: resuming {}: {n} of {} rows done",
+                args.out.display(),
+                args.grid
+            );
+            bar.inc((n * args.grid) as u64);
+        }
+        (Some(s), rows)
+    } else {
+        (None, Vec::new())
+    };
+    let saved = std::sync::atomic::AtomicUsize::new(0);
+    let on_row = |j: usize, row: &[geardyn::orbits::StartOutcome]| {
+        if let Some(s) = &store {
+            s.save_row(j, row);
+            let n = saved.fetch_add(1, Ordering::SeqCst) + 1;
+            if args.stop_after_rows.is_some_and(|k| n >= k) {
+                interrupt_flag().store(true, Ordering::SeqCst);
+            }
+        }
+    };
     let hooks = BasinHooks {
         on_start: Some(&on),
         cancel: Some(interrupt_flag()),
+        on_row: Some(&on_row),
+        done_rows: store.as_ref().map(|_| done.as_slice()),
     };
     let fam = &setup.family;
     let run = || {
@@ -552,17 +617,47 @@ pub fn compute_basins(scenario: &Scenario, args: &BasinsArgs, progress: bool) ->
         None => run()?,
     };
     bar.finish_and_clear();
-    if !map.complete {
-        return Err(Interrupted("interrupted: nothing written".into()).into());
+    if let Some(s) = &store {
+        s.check()?;
     }
-    Ok(map)
+    if !map.complete {
+        return Err(Interrupted(match &store {
+            Some(s) => format!(
+                "interrupted: {} of {} rows kept in {}; continue with the same command and --resume",
+                s.rows_done(),
+                args.grid,
+                args.out.display()
+            ),
+            None => "interrupted: nothing written".into(),
+        })
+        .into());
+    }
+    Ok((map, store))
 }
 
 /// Runs `geardyn basins`.
 pub fn run_basins(scenario: &Scenario, args: &BasinsArgs) -> Result<()> {
     let start = Instant::now();
-    let map = compute_basins(scenario, args, true)?;
+    let (map, store) = compute_basins(scenario, &args.faults.faults(scenario)?, args, true, true)?;
     let elapsed = start.elapsed().as_secs_f64();
+    write_basins(&args.out, &map, args.speed, elapsed)?;
+    if let Some(s) = store {
+        s.finish()?;
+    }
+    eprintln!(
+        "basins: {} attractors, {} unresolved starts of {} in {elapsed:.1} s\nwrote {}",
+        map.attractors.len(),
+        map.labels.iter().filter(|&&l| l < 0).count(),
+        map.grid * map.grid,
+        args.out.display()
+    );
+    Ok(())
+}
+
+/// Writes a basin map into `out`: basins.csv (one row a start: cell,
+/// initial delta and rate, attractor label, periods until captured),
+/// attractors.csv, summary.json and basins.png/.svg.
+pub fn write_basins(out: &Path, map: &BasinMap, speed_rpm: f64, elapsed: f64) -> Result<()> {
     let g = map.grid;
     let mut cells = String::from("i,j,delta_um,rate_m_s,attractor,periods\n");
     for j in 0..g {
@@ -605,11 +700,10 @@ pub fn run_basins(scenario: &Scenario, args: &BasinsArgs) -> Result<()> {
         );
     }
     let unresolved = map.labels.iter().filter(|&&l| l < 0).count();
-    let out = &args.out;
     write_atomic(&out.join("basins.csv"), cells.as_bytes())?;
     write_atomic(&out.join("attractors.csv"), atts.as_bytes())?;
     let summary = json!({
-        "speed_rpm": args.speed,
+        "speed_rpm": speed_rpm,
         "grid": g,
         "delta_um": [map.a[0] * 1e6, map.a[g - 1] * 1e6],
         "rate_m_s": [map.b[0], map.b[g - 1]],
@@ -622,13 +716,7 @@ pub fn run_basins(scenario: &Scenario, args: &BasinsArgs) -> Result<()> {
         &out.join("summary.json"),
         serde_json::to_string_pretty(&summary)?.as_bytes(),
     )?;
-    basin_figure(&map, args.speed).save(out.join("basins"))?;
-    eprintln!(
-        "basins: {} attractors, {unresolved} unresolved starts of {} in {elapsed:.1} s\nwrote {}",
-        map.attractors.len(),
-        g * g,
-        out.display()
-    );
+    basin_figure(map, speed_rpm).save(out.join("basins"))?;
     Ok(())
 }
 
@@ -811,10 +899,13 @@ pub fn bench_basins(scenario: &Scenario, args: &BenchBasinsArgs) -> Result<()> {
         steps_per_mesh: None,
         threads: args.threads,
         out: PathBuf::new(),
+        resume: false,
+        force: false,
+        stop_after_rows: None,
         faults: FaultFlags::default(),
     };
     let (c0, t0) = (cpu_seconds(), Instant::now());
-    let map = compute_basins(scenario, &b, false)?;
+    let (map, _) = compute_basins(scenario, &b.faults.faults(scenario)?, &b, false, false)?;
     let wall = t0.elapsed().as_secs_f64();
     let cpu = cpu_seconds().zip(c0).map(|(a, b)| a - b);
     let threads = args.threads.unwrap_or_else(rayon::current_num_threads);

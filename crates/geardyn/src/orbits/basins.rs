@@ -31,7 +31,8 @@
 //! Each start is a sequential computation of its own, so the map is
 //! identical whatever the number of threads.
 
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::OnceLock;
 
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -151,7 +152,7 @@ pub struct Attractor {
     pub starts: usize,
 }
 
-/// Progress and cancellation of a basin computation.
+/// Progress, cancellation and resumption of a basin computation.
 #[derive(Clone, Copy, Default)]
 pub struct BasinHooks<'a> {
     /// Called after each finished start (from worker threads).
@@ -159,6 +160,28 @@ pub struct BasinHooks<'a> {
     /// When set, starts not yet begun are skipped (label -3) and the map
     /// comes back with `complete = false`.
     pub cancel: Option<&'a AtomicBool>,
+    /// Called with each grid row `j` whose `grid` starts have all finished
+    /// the labelling pass (from worker threads, in any order): what a store
+    /// keeps to resume an interrupted map.
+    pub on_row: Option<&'a (dyn Fn(usize, &[StartOutcome]) + Sync)>,
+    /// Rows finished by an earlier run of the same map (`rows[j]`, `None`
+    /// for a row to compute): they are taken as they are and not rerun.
+    /// The catalogue is recomputed (it is deterministic), so the map equals
+    /// an uninterrupted run's bit for bit.
+    pub done_rows: Option<&'a [Option<Vec<StartOutcome>>]>,
+}
+
+/// One start's outcome of the labelling pass (step 2 of the module
+/// documentation), before the grid-order refinement of the free runs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StartOutcome {
+    /// Attractor of the frozen catalogue it was captured by, -1 for a
+    /// failed integration, -2 for a run still free after `max_periods`.
+    pub label: i32,
+    /// Periods integrated.
+    pub periods: u32,
+    /// For a free run (-2): its last `max_multiplicity + 2` section points.
+    pub last: Vec<Vec<f64>>,
 }
 
 /// A basin map.
@@ -294,6 +317,55 @@ fn matches(cat: &[Attractor], a: &Attractor, tol: f64) -> bool {
     })
 }
 
+/// Step 2 for one start: integrated against the frozen catalogue until
+/// captured, failed or `max_periods` (see the module documentation).
+#[allow(clippy::too_many_arguments)]
+fn label_start<F: OrbitFamily>(
+    family: &F,
+    sys: &F::System,
+    period: f64,
+    fo: &FlowOptions,
+    opts: &BasinOptions,
+    y0: Vec<f64>,
+    cat: &[Attractor],
+    capture: &(dyn Fn(&[Attractor], &[f64]) -> Option<usize> + Sync),
+) -> StartOutcome {
+    let keep = opts.max_multiplicity + 2;
+    let mut w = FlowWork::new(crate::ode::OdeSystem::dim(sys), sys.switch_count());
+    let mut y = y0;
+    let mut last: Vec<Vec<f64>> = Vec::new();
+    for per in 0..opts.max_periods {
+        let t0 = per as f64 * period;
+        let step = if fo.events {
+            integrate(sys, t0, period, 1, fo, &mut y, None, &mut w)
+        } else {
+            family.advance_plain(sys, t0, 1, fo.steps_per_period, &mut y)
+        };
+        if step.is_err() {
+            return StartOutcome {
+                label: -1,
+                periods: per as u32,
+                last: Vec::new(),
+            };
+        }
+        if let Some(l) = capture(cat, &y) {
+            return StartOutcome {
+                label: l as i32,
+                periods: per as u32 + 1,
+                last: Vec::new(),
+            };
+        }
+        if per + keep >= opts.max_periods {
+            last.push(y.clone());
+        }
+    }
+    StartOutcome {
+        label: -2,
+        periods: opts.max_periods as u32,
+        last,
+    }
+}
+
 /// The basin map of `family` at parameter `p` (see the module documentation).
 /// `basin_ab(sys, t, y)` gives the basin coordinates of a state (for the
 /// attractors' points in the map's axes).
@@ -350,41 +422,51 @@ where
         cat.iter()
             .position(|c| c.points.iter().any(|q| dist(y, q) < opts.capture_tol))
     };
-    let runs: Vec<(i32, u32, Option<Free>)> = (0..g * g)
-        .into_par_iter()
-        .map(|c| {
-            if hooks.cancel.is_some_and(|f| f.load(Ordering::Relaxed)) {
-                return (-3, 0, None);
+    let done_row = |j: usize| {
+        hooks
+            .done_rows
+            .and_then(|r| r.get(j))
+            .and_then(|r| r.as_ref())
+            .filter(|r| r.len() == g)
+    };
+    let cells: Vec<OnceLock<StartOutcome>> = (0..g * g).map(|_| OnceLock::new()).collect();
+    let row_left: Vec<AtomicUsize> = (0..g).map(|_| AtomicUsize::new(g)).collect();
+    for j in 0..g {
+        if let Some(row) = done_row(j) {
+            for (i, o) in row.iter().enumerate() {
+                let _ = cells[j * g + i].set(o.clone());
             }
-            let done = || {
-                if let Some(f) = hooks.on_start {
-                    f()
-                }
-            };
-            let mut w = FlowWork::new(crate::ode::OdeSystem::dim(&sys), sys.switch_count());
-            let mut y = start(c);
-            let mut last: Vec<Vec<f64>> = Vec::new();
-            for per in 0..opts.max_periods {
-                let t0 = per as f64 * period;
-                let step = if fo.events {
-                    integrate(&sys, t0, period, 1, &fo, &mut y, None, &mut w)
-                } else {
-                    family.advance_plain(&sys, t0, 1, fo.steps_per_period, &mut y)
-                };
-                if step.is_err() {
-                    done();
-                    return (-1, per as u32, None);
-                }
-                if let Some(l) = capture(&cat, &y) {
-                    done();
-                    return (l as i32, per as u32 + 1, None);
-                }
-                if per + keep >= opts.max_periods {
-                    last.push(y.clone());
-                }
+            row_left[j].store(0, Ordering::Relaxed);
+        }
+    }
+    (0..g * g).into_par_iter().for_each(|c| {
+        if cells[c].get().is_some() {
+            return;
+        }
+        if hooks.cancel.is_some_and(|f| f.load(Ordering::Relaxed)) {
+            return;
+        }
+        let out = label_start(family, &sys, period, &fo, opts, start(c), &cat, &capture);
+        if let Some(f) = hooks.on_start {
+            f()
+        }
+        let _ = cells[c].set(out);
+        let j = c / g;
+        if row_left[j].fetch_sub(1, Ordering::AcqRel) == 1 {
+            if let Some(f) = hooks.on_row {
+                let row: Vec<StartOutcome> = (0..g)
+                    .map(|i| cells[j * g + i].get().expect("a finished row").clone())
+                    .collect();
+                f(j, &row);
             }
-            done();
-            (-2, opts.max_periods as u32, Some(Free { last }))
+        }
+    });
+    let runs: Vec<(i32, u32, Option<Free>)> = cells
+        .into_iter()
+        .map(|o| match o.into_inner() {
+            None => (-3, 0, None),
+            Some(o) if o.label == -2 => (-2, o.periods, Some(Free { last: o.last })),
+            Some(o) => (o.label, o.periods, None),
         })
         .collect();
     let mut labels = Vec::with_capacity(g * g);

@@ -13,7 +13,7 @@ use super::Results;
 use crate::output::write_atomic;
 use crate::scenario::Scenario;
 
-fn esc(s: &str) -> String {
+pub(super) fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
@@ -88,6 +88,11 @@ fn caption(rel: &str, r: &Results) -> String {
         };
         format!("{what} at {}", rpm.replace("rpm", " rpm"))
     };
+    if folder == super::orbits::DIR {
+        if let Some(c) = super::orbits::caption(stem, r) {
+            return c;
+        }
+    }
     match (folder, stem) {
         ("geometry", _) => "Exact transverse tooth profiles of pinion and gear from the rack generation: fillet (envelope of the cutter tip round), involute and tip; horizontal lines at the root, base, pitch and tip circle radii. Data: data/geometry/tooth_profiles.csv.".into(),
         ("stiffness", "stiffness_mesh_periods") => format!(
@@ -201,6 +206,9 @@ fn figures_under(stage: &Path, folder_prefix: &str) -> Result<Vec<String>> {
             r.contains("/table2/"),
             r.contains("detail_"),
             detail_key(r),
+            // A folder's own figures before its sub-folders' (the orbit
+            // section's diagram before its basin map).
+            r.split('/').count(),
             r.clone(),
         )
     });
@@ -550,6 +558,16 @@ fn page(
             folders: &["bifurcation_healthy"],
             claims: &["healthy"],
             intro: format!("<p>The 6-DOF model with backlash, mesh damping and transmission error, integrated by RK4 ({} steps per mesh period, converged in the dynamics tests). Every speed starts from the static equilibrium.</p>", r.resolution.params(false).steps_per_mesh_period),
+        },
+        Section {
+            anchor: "orbits",
+            title: "5b. Healthy pair: periodic orbits, stability and basins of attraction",
+            folders: &[super::orbits::DIR],
+            claims: &[],
+            intro: r.orbits.as_ref().map_or_else(
+                || "<p>Not run.</p>".to_string(),
+                super::orbits::intro,
+            ),
         },
         Section {
             anchor: "crack",

@@ -19,6 +19,7 @@
 pub mod claims;
 mod compact;
 mod html;
+pub mod orbits;
 mod readings;
 
 use std::path::{Path, PathBuf};
@@ -96,6 +97,10 @@ pub struct Resolution {
     pub evolve_spall_step_mm: f64,
     /// Positions of the finite element check (0: not run).
     pub fe_positions: usize,
+    /// Speed step of the up/down sweeps under the continuation diagram [rpm].
+    pub orbit_sweep_step_rpm: f64,
+    /// Cells per side of the basin map.
+    pub basin_grid: usize,
 }
 
 impl Resolution {
@@ -112,6 +117,8 @@ impl Resolution {
                 evolve_crack_step_pct: 39.0,
                 evolve_spall_step_mm: 35.0,
                 fe_positions: 0,
+                orbit_sweep_step_rpm: 100.0,
+                basin_grid: 12,
             }
         } else if args.quick {
             Resolution {
@@ -124,6 +131,8 @@ impl Resolution {
                 evolve_crack_step_pct: 6.5,
                 evolve_spall_step_mm: 7.0,
                 fe_positions: 0,
+                orbit_sweep_step_rpm: 50.0,
+                basin_grid: 40,
             }
         } else {
             Resolution {
@@ -136,6 +145,8 @@ impl Resolution {
                 evolve_crack_step_pct: 3.0,
                 evolve_spall_step_mm: 2.5,
                 fe_positions: if args.no_fe { 0 } else { 2 },
+                orbit_sweep_step_rpm: 10.0,
+                basin_grid: 200,
             }
         }
     }
@@ -284,6 +295,9 @@ pub struct Results {
     pub evolutions: Vec<Evolution>,
     /// Indicator studies: (fault, speed, noise SNR, study).
     pub indicators: Vec<(Growing, f64, Option<f64>, SeverityStudy)>,
+    /// The healthy pair's periodic orbits (the main report only: the
+    /// readings do not rerun them).
+    pub orbits: Option<orbits::OrbitsSection>,
     /// Wall time of each stage [s].
     pub timings: Vec<(String, f64)>,
 }
@@ -461,7 +475,28 @@ pub fn run(scenario: &Scenario, args: &PaperArgs) -> Result<Results> {
     let started = Instant::now();
     let result = build(scenario, &res, &speeds, &stage, &data);
     match result {
-        Ok(results) => {
+        Ok(mut results) => {
+            // The periodic orbits of the healthy pair (no claim of the paper
+            // rests on them, so the readings do not rerun them).
+            let t = Instant::now();
+            eprintln!("paper: periodic orbits, sweeps and basins of the healthy pair");
+            let o = orbits::run(scenario, &results.resolution, &stage, &data);
+            let o = match o {
+                Ok(o) => o,
+                Err(e) => {
+                    if e.downcast_ref::<super::bifurcation::Interrupted>()
+                        .is_none()
+                    {
+                        let _ = std::fs::remove_dir_all(&stage);
+                    }
+                    return Err(e);
+                }
+            };
+            results.orbits = Some(o);
+            results.timings.push((
+                "periodic orbits and basins".into(),
+                t.elapsed().as_secs_f64(),
+            ));
             let mut verdicts = claims::evaluate(&defs, &results)?;
             let runs = match &only {
                 None => Vec::new(),
@@ -893,6 +928,7 @@ fn build(
         details,
         evolutions,
         indicators,
+        orbits: None,
         timings,
     })
 }
@@ -956,7 +992,7 @@ fn profile_figure(pair: &GearPair, dir: &Path) -> Result<()> {
 /// segments (0.15 to 0.6 MB as SVG, about half of all the report's SVG)
 /// that adds size and no detail at the page's resolution. The PNG is the figure and its data is
 /// under `data/`; `bifurcation --detail` and `evolve --detail` write both.
-pub const PNG_ONLY: &[&str] = &["detail", "phase3d"];
+pub const PNG_ONLY: &[&str] = &["detail", "phase3d", "basins"];
 
 /// Removes from the report's FE folder what another file already holds or
 /// the solver writes for itself: Gmsh's mesh export (`*_mesh.inp`: the
