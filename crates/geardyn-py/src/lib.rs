@@ -23,6 +23,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use pyo3::prelude::*;
 
 mod arrays;
+mod orbits;
 mod scenario;
 mod signal;
 mod study;
@@ -145,5 +146,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     signal::register(m)?;
     signal::register_studies(m)?;
     sweep::register(m)?;
+    orbits::register(m)?;
     Ok(())
 }

@@ -38,26 +38,41 @@ pub fn run_detached<T: Send>(
     threads: Option<usize>,
     work: impl FnOnce(&StudyHooks<'_>) -> anyhow::Result<T> + Send,
 ) -> PyResult<T> {
+    run_polling(py, total, progress, threads, |cancel, tick| {
+        let on = |_: &CaseResult| tick();
+        let hooks = StudyHooks {
+            on_case: Some(&on),
+            cancel: Some(cancel),
+        };
+        work(&hooks)
+    })
+}
+
+/// [`run_detached`] for any work: it gets the cancel flag and a `tick`
+/// to call after each unit of progress (from any thread).
+pub fn run_polling<T: Send>(
+    py: Python<'_>,
+    total: usize,
+    progress: Option<&Bound<'_, PyAny>>,
+    threads: Option<usize>,
+    work: impl FnOnce(&AtomicBool, &(dyn Fn() + Sync)) -> anyhow::Result<T> + Send,
+) -> PyResult<T> {
     let done = AtomicUsize::new(0);
     let cancel = AtomicBool::new(false);
     let finished = AtomicBool::new(false);
     let mut raised: Option<PyErr> = None;
     let result = std::thread::scope(|scope| {
         let worker = scope.spawn(|| {
-            let on = |_: &CaseResult| {
+            let tick = || {
                 done.fetch_add(1, Ordering::Relaxed);
-            };
-            let hooks = StudyHooks {
-                on_case: Some(&on),
-                cancel: Some(&cancel),
             };
             let r = catch_unwind(AssertUnwindSafe(|| match threads {
                 Some(n) => rayon::ThreadPoolBuilder::new()
                     .num_threads(n.max(1))
                     .build()
                     .map_err(anyhow::Error::from)
-                    .and_then(|pool| pool.install(|| work(&hooks))),
-                None => work(&hooks),
+                    .and_then(|pool| pool.install(|| work(&cancel, &tick))),
+                None => work(&cancel, &tick),
             }));
             finished.store(true, Ordering::Release);
             r

@@ -246,6 +246,252 @@ pub fn jump_holding(jumps: &[SweepJump], p: f64) -> Option<SweepJump> {
     jumps.iter().copied().find(|j| j.from <= p && p <= j.to)
 }
 
+/// Multipliers written per branch point (the reduced gear model has 10
+/// states; NaN past a smaller system's last).
+pub const MULTIPLIER_COLUMNS: usize = 10;
+
+/// Columns of a table that hold whole numbers (written without a fraction).
+pub const INTEGER_COLUMNS: &[&str] = &[
+    "branch",
+    "multiplicity",
+    "parent",
+    "point",
+    "unstable_multipliers",
+    "corrector_iterations",
+    "after_point",
+    "i",
+    "j",
+    "attractor",
+    "periods",
+    "period_mesh_periods",
+    "starts",
+];
+
+/// A table as named columns of numbers, in row order (whole numbers and
+/// flags exactly as `f64`; a flag is 0 or 1).
+pub type Columns = Vec<(String, Vec<f64>)>;
+
+/// The multiplier that crosses the unit circle at a bifurcation of `kind`:
+/// nearest +1 (fold), nearest -1 (period doubling), the non-real one
+/// nearest the circle (Neimark-Sacker).
+pub fn critical_multiplier(
+    kind: geardyn::orbits::BifurcationKind,
+    mu: &[geardyn::orbits::Multiplier],
+) -> geardyn::orbits::Multiplier {
+    use geardyn::orbits::BifurcationKind as K;
+    let target = |m: &geardyn::orbits::Multiplier| match kind {
+        K::Fold => (m.re - 1.0).hypot(m.im),
+        K::PeriodDoubling => (m.re + 1.0).hypot(m.im),
+        K::NeimarkSacker => {
+            if m.is_complex() {
+                (m.modulus() - 1.0).abs()
+            } else {
+                f64::INFINITY
+            }
+        }
+    };
+    *mu.iter()
+        .min_by(|a, b| target(a).total_cmp(&target(b)))
+        .unwrap_or(&geardyn::orbits::Multiplier {
+            re: f64::NAN,
+            im: f64::NAN,
+        })
+}
+
+/// The branch points of `d`, one row each (`branches.csv` and the Python
+/// `continuation(...).branches`): `branch`, `multiplicity`, `parent` (-1:
+/// the primary branch), `point`, `parameter`, the orbit's `delta_min_um`,
+/// `delta_max_um`, `delta_rms_um`, `stable` (flag), `unstable_multipliers`,
+/// `max_abs_multiplier`, `residual`, `corrector_iterations`, then
+/// `mu1_re, mu1_im, ..., mu10_im` (largest modulus first).
+pub fn branch_columns(d: &geardyn::orbits::Diagram) -> Columns {
+    let mut names: Vec<String> = [
+        "branch",
+        "multiplicity",
+        "parent",
+        "point",
+        "parameter",
+        "delta_min_um",
+        "delta_max_um",
+        "delta_rms_um",
+        "stable",
+        "unstable_multipliers",
+        "max_abs_multiplier",
+        "residual",
+        "corrector_iterations",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    for i in 1..=MULTIPLIER_COLUMNS {
+        names.push(format!("mu{i}_re"));
+        names.push(format!("mu{i}_im"));
+    }
+    let mut cols: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
+    for (bi, b) in d.branches.iter().enumerate() {
+        for (pi, p) in b.points.iter().enumerate() {
+            let mut row = vec![
+                bi as f64,
+                b.multiplicity as f64,
+                b.parent.map_or(-1.0, |x| x as f64),
+                pi as f64,
+                p.parameter,
+                p.observable_min * 1e6,
+                p.observable_max * 1e6,
+                p.observable_rms * 1e6,
+                f64::from(u8::from(p.stable)),
+                p.tests.unstable as f64,
+                p.multipliers.first().map_or(f64::NAN, |m| m.modulus()),
+                p.residual,
+                p.iterations as f64,
+            ];
+            for i in 0..MULTIPLIER_COLUMNS {
+                let m = p.multipliers.get(i);
+                row.push(m.map_or(f64::NAN, |m| m.re));
+                row.push(m.map_or(f64::NAN, |m| m.im));
+            }
+            for (c, v) in cols.iter_mut().zip(row) {
+                c.push(v);
+            }
+        }
+    }
+    names.into_iter().zip(cols).collect()
+}
+
+/// The bifurcation points of `d`, one row each (`bifurcation_points.csv`):
+/// their kinds (`fold`, `period_doubling`, `neimark_sacker`) and the
+/// columns `branch`, `multiplicity`, `parameter`, `uncertainty`,
+/// `delta_min_um`, `delta_max_um`, `critical_mu_re`, `critical_mu_im`
+/// ([`critical_multiplier`]), `after_point`.
+pub fn bifurcation_columns(d: &geardyn::orbits::Diagram) -> (Vec<&'static str>, Columns) {
+    let names = [
+        "branch",
+        "multiplicity",
+        "parameter",
+        "uncertainty",
+        "delta_min_um",
+        "delta_max_um",
+        "critical_mu_re",
+        "critical_mu_im",
+        "after_point",
+    ];
+    let mut kinds = Vec::new();
+    let mut cols: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
+    for (bi, b) in d.branches.iter().enumerate() {
+        for x in &b.bifurcations {
+            let c = critical_multiplier(x.kind, &x.point.multipliers);
+            kinds.push(x.kind.name());
+            let row = [
+                bi as f64,
+                x.multiplicity as f64,
+                x.parameter,
+                x.uncertainty,
+                x.point.observable_min * 1e6,
+                x.point.observable_max * 1e6,
+                c.re,
+                c.im,
+                x.after_point as f64,
+            ];
+            for (col, v) in cols.iter_mut().zip(row) {
+                col.push(v);
+            }
+        }
+    }
+    (
+        kinds,
+        names.iter().map(|s| s.to_string()).zip(cols).collect(),
+    )
+}
+
+/// The cells of a basin map, one row each in row-major order (`basins.csv`):
+/// `i`, `j` (column and row), `delta_um`, `rate_m_s` (the start), `attractor`
+/// (-1: unresolved), `periods` (forcing periods until captured).
+pub fn basin_columns(map: &geardyn::orbits::BasinMap) -> Columns {
+    let g = map.grid;
+    let mut cols: Vec<Vec<f64>> = (0..6).map(|_| Vec::with_capacity(g * g)).collect();
+    for j in 0..g {
+        for i in 0..g {
+            let k = j * g + i;
+            let row = [
+                i as f64,
+                j as f64,
+                map.a[i] * 1e6,
+                map.b[j],
+                f64::from(map.labels[k]),
+                f64::from(map.periods[k]),
+            ];
+            for (c, v) in cols.iter_mut().zip(row) {
+                c.push(v);
+            }
+        }
+    }
+    ["i", "j", "delta_um", "rate_m_s", "attractor", "periods"]
+        .iter()
+        .map(|s| s.to_string())
+        .zip(cols)
+        .collect()
+}
+
+/// The attractors of a basin map, one row each (`attractors.csv`):
+/// `attractor`, `period_mesh_periods` (forcing periods), `starts`,
+/// `fraction` (of the grid), `max_abs_multiplier`, `delta_min_um`,
+/// `delta_max_um` over the orbit; and per attractor its section points
+/// (delta [um], rate [m/s]).
+pub fn attractor_columns(map: &geardyn::orbits::BasinMap) -> (Columns, Vec<Vec<[f64; 2]>>) {
+    let n = (map.grid * map.grid) as f64;
+    let names = [
+        "attractor",
+        "period_mesh_periods",
+        "starts",
+        "fraction",
+        "max_abs_multiplier",
+        "delta_min_um",
+        "delta_max_um",
+    ];
+    let mut cols: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
+    let mut points = Vec::new();
+    for a in &map.attractors {
+        let row = [
+            a.label as f64,
+            a.multiplicity as f64,
+            a.starts as f64,
+            a.starts as f64 / n,
+            a.spectral_radius,
+            a.observable_range[0] * 1e6,
+            a.observable_range[1] * 1e6,
+        ];
+        for (c, v) in cols.iter_mut().zip(row) {
+            c.push(v);
+        }
+        points.push(a.points_ab.iter().map(|p| [p[0] * 1e6, p[1]]).collect());
+    }
+    (
+        names.iter().map(|s| s.to_string()).zip(cols).collect(),
+        points,
+    )
+}
+
+/// The basin map of `setup`'s gear pair at `parameter` over (delta [m], its
+/// rate [m/s]), the attractors' section points in those coordinates: the
+/// call of `geardyn basins` and the Python `geardyn.basins`.
+///
+/// # Errors
+/// As [`geardyn::orbits::basins`].
+pub fn gear_basins(
+    setup: &OrbitSetup<'_>,
+    parameter: f64,
+    opts: &geardyn::orbits::BasinOptions,
+    hooks: geardyn::orbits::BasinHooks<'_>,
+) -> geardyn::Result<geardyn::orbits::BasinMap> {
+    geardyn::orbits::basins(
+        &setup.family,
+        parameter,
+        opts,
+        |s, t, y| [s.sys.delta(t, y), s.sys.delta_rate(t, y)],
+        hooks,
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -2,7 +2,6 @@
 //! scenario's pair by shooting and pseudo-arclength continuation, with
 //! Floquet stability and bifurcation points, and basins of attraction.
 
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::Ordering;
 use std::time::Instant;
@@ -10,12 +9,12 @@ use std::time::Instant;
 use anyhow::{bail, Result};
 use clap::Args;
 use geardyn::analysis::SweepMode;
-use geardyn::orbits::{
-    basins, diagram, BasinHooks, BasinMap, BifurcationKind, Diagram, Multiplier, StopReason,
-};
+use geardyn::orbits::{diagram, BasinHooks, BasinMap, BifurcationKind, Diagram, StopReason};
 use geardyn_scenario::basin_store::BasinStore;
 use geardyn_scenario::orbits::{
-    basin_options, continuation_options, default_basin_window, orbit_family,
+    attractor_columns, basin_columns, basin_options, bifurcation_columns, branch_columns,
+    continuation_options, default_basin_window, gear_basins, orbit_family, Columns,
+    INTEGER_COLUMNS,
 };
 use geardyn_scenario::run::{speed_study, StudyHooks, StudySettings};
 use geardyn_scenario::write_atomic;
@@ -24,6 +23,7 @@ use serde_json::json;
 use super::bifurcation::Interrupted;
 use super::study_out::{interrupt_flag, progress_bar};
 use crate::faults::FaultFlags;
+use crate::output::num;
 use crate::plot::{Figure, Series, SeriesKind, PALETTE};
 use crate::scenario::Scenario;
 
@@ -100,18 +100,58 @@ pub struct BasinsArgs {
     pub faults: FaultFlags,
 }
 
-/// The `n` multipliers as `re, im` columns (NaN past the end).
-fn multiplier_cells(mu: &[Multiplier], n: usize) -> String {
+/// A table of named columns as CSV text: whole-number columns
+/// ([`INTEGER_COLUMNS`]) without a fraction, `stable` as true/false, every
+/// other number in the shortest text that reads back to the same `f64`;
+/// `text` columns (name, cells) first.
+fn columns_csv(text: &[(&str, Vec<String>)], cols: &Columns) -> String {
     let mut s = String::new();
-    for i in 0..n {
-        let (re, im) = mu.get(i).map_or((f64::NAN, f64::NAN), |m| (m.re, m.im));
-        let _ = write!(s, ",{re:.10e},{im:.10e}");
+    let names: Vec<&str> = text
+        .iter()
+        .map(|(n, _)| *n)
+        .chain(cols.iter().map(|(n, _)| n.as_str()))
+        .collect();
+    s.push_str(&names.join(","));
+    s.push('\n');
+    let rows = cols.first().map_or(0, |c| c.1.len());
+    for r in 0..rows {
+        let mut cells: Vec<String> = text.iter().map(|(_, v)| v[r].clone()).collect();
+        for (name, v) in cols {
+            let x = v[r];
+            cells.push(if name == "stable" {
+                (x != 0.0).to_string()
+            } else if INTEGER_COLUMNS.contains(&name.as_str()) {
+                format!("{}", x as i64)
+            } else {
+                num(x)
+            });
+        }
+        s.push_str(&cells.join(","));
+        s.push('\n');
     }
     s
 }
 
-/// Multipliers written per point (the reduced gear model has 10 states).
-const MULTIPLIER_COLUMNS: usize = 10;
+/// branches.csv ([`branch_columns`]).
+fn branches_csv(d: &Diagram) -> String {
+    columns_csv(&[], &branch_columns(d))
+}
+
+/// bifurcation_points.csv ([`bifurcation_columns`], the kind second).
+fn bifurcations_csv(d: &Diagram) -> String {
+    let (kinds, mut cols) = bifurcation_columns(d);
+    let rest = cols.split_off(1);
+    let first = columns_csv(&[], &cols);
+    let second = columns_csv(
+        &[("kind", kinds.iter().map(|k| k.to_string()).collect())],
+        &rest,
+    );
+    first
+        .lines()
+        .zip(second.lines())
+        .map(|(a, b)| format!("{a},{b}\n"))
+        .collect()
+}
 
 fn stop_name(s: &StopReason) -> String {
     match s {
@@ -120,85 +160,6 @@ fn stop_name(s: &StopReason) -> String {
         StopReason::ClosedLoop => "closed_loop".into(),
         StopReason::StepTooSmall(e) => format!("step_too_small: {e}"),
     }
-}
-
-/// The multiplier that crosses the unit circle at a bifurcation of `kind`.
-fn critical(kind: BifurcationKind, mu: &[Multiplier]) -> Multiplier {
-    let target = |m: &Multiplier| match kind {
-        BifurcationKind::Fold => (m.re - 1.0).hypot(m.im),
-        BifurcationKind::PeriodDoubling => (m.re + 1.0).hypot(m.im),
-        BifurcationKind::NeimarkSacker => {
-            if m.is_complex() {
-                (m.modulus() - 1.0).abs()
-            } else {
-                f64::INFINITY
-            }
-        }
-    };
-    *mu.iter()
-        .min_by(|a, b| target(a).total_cmp(&target(b)))
-        .unwrap_or(&Multiplier {
-            re: f64::NAN,
-            im: f64::NAN,
-        })
-}
-
-/// branches.csv.
-fn branches_csv(d: &Diagram) -> String {
-    let mut s = String::from(
-        "branch,multiplicity,parent,point,parameter,delta_min_um,delta_max_um,delta_rms_um,stable,unstable_multipliers,max_abs_multiplier,residual,corrector_iterations",
-    );
-    for i in 1..=MULTIPLIER_COLUMNS {
-        let _ = write!(s, ",mu{i}_re,mu{i}_im");
-    }
-    s.push('\n');
-    for (bi, b) in d.branches.iter().enumerate() {
-        let parent = b.parent.map_or(String::new(), |p| p.to_string());
-        for (pi, p) in b.points.iter().enumerate() {
-            let _ = writeln!(
-                s,
-                "{bi},{},{parent},{pi},{:.10e},{:.6},{:.6},{:.6},{},{},{:.10e},{:.3e},{}{}",
-                b.multiplicity,
-                p.parameter,
-                p.observable_min * 1e6,
-                p.observable_max * 1e6,
-                p.observable_rms * 1e6,
-                p.stable,
-                p.tests.unstable,
-                p.multipliers.first().map_or(f64::NAN, |m| m.modulus()),
-                p.residual,
-                p.iterations,
-                multiplier_cells(&p.multipliers, MULTIPLIER_COLUMNS)
-            );
-        }
-    }
-    s
-}
-
-/// bifurcation_points.csv.
-fn bifurcations_csv(d: &Diagram) -> String {
-    let mut s = String::from(
-        "branch,kind,multiplicity,parameter,uncertainty,delta_min_um,delta_max_um,critical_mu_re,critical_mu_im,after_point\n",
-    );
-    for (bi, b) in d.branches.iter().enumerate() {
-        for x in &b.bifurcations {
-            let c = critical(x.kind, &x.point.multipliers);
-            let _ = writeln!(
-                s,
-                "{bi},{},{},{:.10e},{:.3e},{:.6},{:.6},{:.10e},{:.10e},{}",
-                x.kind.name(),
-                x.multiplicity,
-                x.parameter,
-                x.uncertainty,
-                x.point.observable_min * 1e6,
-                x.point.observable_max * 1e6,
-                c.re,
-                c.im,
-                x.after_point
-            );
-        }
-    }
-    s
 }
 
 /// Splits a polyline into dashes (for unstable branches): runs of about
@@ -599,16 +560,7 @@ pub fn compute_basins(
         on_row: Some(&on_row),
         done_rows: store.as_ref().map(|_| done.as_slice()),
     };
-    let fam = &setup.family;
-    let run = || {
-        basins(
-            fam,
-            args.speed,
-            &opts,
-            |s, t, y| [s.sys.delta(t, y), s.sys.delta_rate(t, y)],
-            hooks,
-        )
-    };
+    let run = || gear_basins(&setup, args.speed, &opts, hooks);
     let map = match args.threads {
         Some(n) => rayon::ThreadPoolBuilder::new()
             .num_threads(n.max(1))
@@ -659,46 +611,27 @@ pub fn run_basins(scenario: &Scenario, args: &BasinsArgs) -> Result<()> {
 /// attractors.csv, summary.json and basins.png/.svg.
 pub fn write_basins(out: &Path, map: &BasinMap, speed_rpm: f64, elapsed: f64) -> Result<()> {
     let g = map.grid;
-    let mut cells = String::from("i,j,delta_um,rate_m_s,attractor,periods\n");
-    for j in 0..g {
-        for i in 0..g {
-            let k = j * g + i;
-            let _ = writeln!(
-                cells,
-                "{i},{j},{:.6},{:.6e},{},{}",
-                map.a[i] * 1e6,
-                map.b[j],
-                map.labels[k],
-                map.periods[k]
-            );
-        }
-    }
-    let mut atts = String::from(
-        "attractor,period_mesh_periods,starts,fraction,max_abs_multiplier,delta_min_um,delta_max_um,section_delta_um,section_rate_m_s\n",
-    );
-    let n = (g * g) as f64;
-    for a in &map.attractors {
-        let join = |f: &dyn Fn(&[f64; 2]) -> f64| {
-            a.points_ab
-                .iter()
-                .map(|p| format!("{:.6}", f(p)))
-                .collect::<Vec<_>>()
-                .join(";")
-        };
-        let _ = writeln!(
-            atts,
-            "{},{},{},{:.6},{:.8},{:.6},{:.6},{},{}",
-            a.label,
-            a.multiplicity,
-            a.starts,
-            a.starts as f64 / n,
-            a.spectral_radius,
-            a.observable_range[0] * 1e6,
-            a.observable_range[1] * 1e6,
-            join(&|p| p[0] * 1e6),
-            join(&|p| p[1])
-        );
-    }
+    let cells = columns_csv(&[], &basin_columns(map));
+    let (cols, points) = attractor_columns(map);
+    let join = |k: usize, which: usize| -> String {
+        points[k]
+            .iter()
+            .map(|p| num(p[which]))
+            .collect::<Vec<_>>()
+            .join(";")
+    };
+    // The section points (a list per attractor) as the last two cells.
+    let atts: String = columns_csv(&[], &cols)
+        .lines()
+        .enumerate()
+        .map(|(k, l)| {
+            if k == 0 {
+                format!("{l},section_delta_um,section_rate_m_s\n")
+            } else {
+                format!("{l},{},{}\n", join(k - 1, 0), join(k - 1, 1))
+            }
+        })
+        .collect();
     let unresolved = map.labels.iter().filter(|&&l| l < 0).count();
     write_atomic(&out.join("basins.csv"), cells.as_bytes())?;
     write_atomic(&out.join("attractors.csv"), atts.as_bytes())?;

@@ -41,6 +41,7 @@ from .results import (
 )
 from .scenario import Scenario
 from .sweep import read_sweep, sweep, sweep_export, sweep_merge, sweep_status
+from .orbits import BasinMap, ContinuationResult, basins, continuation
 
 __all__ = [
     "Scenario",
@@ -61,6 +62,10 @@ __all__ = [
     "sweep_merge",
     "sweep_export",
     "read_sweep",
+    "continuation",
+    "basins",
+    "ContinuationResult",
+    "BasinMap",
     "Profile",
     "SeverityStudy",
     "StiffnessResult",

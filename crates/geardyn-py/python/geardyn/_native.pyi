@@ -91,3 +91,25 @@ def sweep_chunks(store: str, chunks: List[int], threads: Optional[int] = None) -
 def sweep_status(store: str) -> Dict[str, Any]: ...
 def sweep_merge(out: str, stores: List[str]) -> int: ...
 def sweep_export(store: str, csv: str) -> Tuple[int, int]: ...
+def continuation(
+    scenario: Scenario,
+    from_: float,
+    to: float,
+    field: Optional[str],
+    speed_rpm: Optional[float],
+    faults: List[str],
+    switch_depth: int,
+    steps_per_mesh: Optional[int],
+) -> Dict[str, Any]: ...
+def basins(
+    scenario: Scenario,
+    speed_rpm: float,
+    grid: int,
+    delta_um: Optional[Tuple[float, float]],
+    rate_m_s: Optional[Tuple[float, float]],
+    max_periods: int,
+    steps_per_mesh: Optional[int],
+    faults: List[str],
+    threads: Optional[int],
+    progress: Optional[Callable[[int, int], Any]],
+) -> Dict[str, Any]: ...

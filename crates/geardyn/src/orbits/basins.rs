@@ -163,13 +163,19 @@ pub struct BasinHooks<'a> {
     /// Called with each grid row `j` whose `grid` starts have all finished
     /// the labelling pass (from worker threads, in any order): what a store
     /// keeps to resume an interrupted map.
-    pub on_row: Option<&'a (dyn Fn(usize, &[StartOutcome]) + Sync)>,
+    pub on_row: Option<&'a RowHook<'a>>,
     /// Rows finished by an earlier run of the same map (`rows[j]`, `None`
     /// for a row to compute): they are taken as they are and not rerun.
     /// The catalogue is recomputed (it is deterministic), so the map equals
     /// an uninterrupted run's bit for bit.
     pub done_rows: Option<&'a [Option<Vec<StartOutcome>>]>,
 }
+
+/// The hook of a finished row: its index and its starts' outcomes.
+pub type RowHook<'a> = dyn Fn(usize, &[StartOutcome]) + Sync + 'a;
+
+/// Which attractor of a catalogue a state is captured by.
+type Capture<'a> = dyn Fn(&[Attractor], &[f64]) -> Option<usize> + Sync + 'a;
 
 /// One start's outcome of the labelling pass (step 2 of the module
 /// documentation), before the grid-order refinement of the free runs.
@@ -328,7 +334,7 @@ fn label_start<F: OrbitFamily>(
     opts: &BasinOptions,
     y0: Vec<f64>,
     cat: &[Attractor],
-    capture: &(dyn Fn(&[Attractor], &[f64]) -> Option<usize> + Sync),
+    capture: &Capture<'_>,
 ) -> StartOutcome {
     let keep = opts.max_multiplicity + 2;
     let mut w = FlowWork::new(crate::ode::OdeSystem::dim(sys), sys.switch_count());

@@ -28,7 +28,7 @@ pub mod flow;
 pub mod shooting;
 pub mod systems;
 
-pub use basins::{basins, Attractor, BasinHooks, BasinMap, BasinOptions, StartOutcome};
+pub use basins::{basins, Attractor, BasinHooks, BasinMap, BasinOptions, RowHook, StartOutcome};
 pub use continuation::{
     continue_branch, diagram, BifurcationKind, BifurcationPoint, Branch, BranchPoint,
     ContinuationOptions, Diagram, StopReason,
