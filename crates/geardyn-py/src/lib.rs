@@ -24,6 +24,7 @@ use pyo3::prelude::*;
 
 mod arrays;
 mod diagnose;
+mod orbits;
 mod scenario;
 mod signal;
 mod study;
@@ -147,5 +148,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     signal::register_studies(m)?;
     sweep::register(m)?;
     diagnose::register(m)?;
+    orbits::register(m)?;
     Ok(())
 }

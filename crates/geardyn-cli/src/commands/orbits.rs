@@ -2,7 +2,6 @@
 //! scenario's pair by shooting and pseudo-arclength continuation, with
 //! Floquet stability and bifurcation points, and basins of attraction.
 
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::Ordering;
 use std::time::Instant;
@@ -10,11 +9,13 @@ use std::time::Instant;
 use anyhow::{bail, Result};
 use clap::Args;
 use geardyn::analysis::SweepMode;
-use geardyn::orbits::{
-    basins, diagram, BasinHooks, BasinMap, BasinOptions, BifurcationKind, Diagram, Multiplier,
-    StopReason,
+use geardyn::orbits::{diagram, BasinHooks, BasinMap, BifurcationKind, Diagram, StopReason};
+use geardyn_scenario::basin_store::BasinStore;
+use geardyn_scenario::orbits::{
+    attractor_columns, basin_columns, basin_options, bifurcation_columns, branch_columns,
+    continuation_options, default_basin_window, gear_basins, orbit_family, Columns,
+    INTEGER_COLUMNS,
 };
-use geardyn_scenario::orbits::{continuation_options, default_basin_window, orbit_family};
 use geardyn_scenario::run::{speed_study, StudyHooks, StudySettings};
 use geardyn_scenario::write_atomic;
 use serde_json::json;
@@ -22,6 +23,7 @@ use serde_json::json;
 use super::bifurcation::Interrupted;
 use super::study_out::{interrupt_flag, progress_bar};
 use crate::faults::FaultFlags;
+use crate::output::num;
 use crate::plot::{Figure, Series, SeriesKind, PALETTE};
 use crate::scenario::Scenario;
 
@@ -81,26 +83,75 @@ pub struct BasinsArgs {
     /// Worker threads (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
-    /// Output folder: basins.csv, attractors.csv, summary.json, basins.png/.svg.
+    /// Output folder: basins.csv, attractors.csv, summary.json, basins.png/.svg (finished rows are kept in OUT/.basins-partial until the map is done).
     #[arg(long, default_value = "basins")]
     pub out: PathBuf,
+    /// Continue the interrupted map in --out (the same scenario and settings): its finished rows are kept.
+    #[arg(long)]
+    pub resume: bool,
+    /// Discard an interrupted map in --out and start over.
+    #[arg(long)]
+    pub force: bool,
+    /// Stop (as if interrupted) once this many rows are stored (for tests).
+    #[arg(long, hide = true)]
+    pub stop_after_rows: Option<usize>,
     /// Faults (added to the scenario's [[fault]] tables).
     #[command(flatten)]
     pub faults: FaultFlags,
 }
 
-/// The `n` multipliers as `re, im` columns (NaN past the end).
-fn multiplier_cells(mu: &[Multiplier], n: usize) -> String {
+/// A table of named columns as CSV text: whole-number columns
+/// ([`INTEGER_COLUMNS`]) without a fraction, `stable` as true/false, every
+/// other number in the shortest text that reads back to the same `f64`;
+/// `text` columns (name, cells) first.
+fn columns_csv(text: &[(&str, Vec<String>)], cols: &Columns) -> String {
     let mut s = String::new();
-    for i in 0..n {
-        let (re, im) = mu.get(i).map_or((f64::NAN, f64::NAN), |m| (m.re, m.im));
-        let _ = write!(s, ",{re:.10e},{im:.10e}");
+    let names: Vec<&str> = text
+        .iter()
+        .map(|(n, _)| *n)
+        .chain(cols.iter().map(|(n, _)| n.as_str()))
+        .collect();
+    s.push_str(&names.join(","));
+    s.push('\n');
+    let rows = cols.first().map_or(0, |c| c.1.len());
+    for r in 0..rows {
+        let mut cells: Vec<String> = text.iter().map(|(_, v)| v[r].clone()).collect();
+        for (name, v) in cols {
+            let x = v[r];
+            cells.push(if name == "stable" {
+                (x != 0.0).to_string()
+            } else if INTEGER_COLUMNS.contains(&name.as_str()) {
+                format!("{}", x as i64)
+            } else {
+                num(x)
+            });
+        }
+        s.push_str(&cells.join(","));
+        s.push('\n');
     }
     s
 }
 
-/// Multipliers written per point (the reduced gear model has 10 states).
-const MULTIPLIER_COLUMNS: usize = 10;
+/// branches.csv ([`branch_columns`]).
+fn branches_csv(d: &Diagram) -> String {
+    columns_csv(&[], &branch_columns(d))
+}
+
+/// bifurcation_points.csv ([`bifurcation_columns`], the kind second).
+fn bifurcations_csv(d: &Diagram) -> String {
+    let (kinds, mut cols) = bifurcation_columns(d);
+    let rest = cols.split_off(1);
+    let first = columns_csv(&[], &cols);
+    let second = columns_csv(
+        &[("kind", kinds.iter().map(|k| k.to_string()).collect())],
+        &rest,
+    );
+    first
+        .lines()
+        .zip(second.lines())
+        .map(|(a, b)| format!("{a},{b}\n"))
+        .collect()
+}
 
 fn stop_name(s: &StopReason) -> String {
     match s {
@@ -109,85 +160,6 @@ fn stop_name(s: &StopReason) -> String {
         StopReason::ClosedLoop => "closed_loop".into(),
         StopReason::StepTooSmall(e) => format!("step_too_small: {e}"),
     }
-}
-
-/// The multiplier that crosses the unit circle at a bifurcation of `kind`.
-fn critical(kind: BifurcationKind, mu: &[Multiplier]) -> Multiplier {
-    let target = |m: &Multiplier| match kind {
-        BifurcationKind::Fold => (m.re - 1.0).hypot(m.im),
-        BifurcationKind::PeriodDoubling => (m.re + 1.0).hypot(m.im),
-        BifurcationKind::NeimarkSacker => {
-            if m.is_complex() {
-                (m.modulus() - 1.0).abs()
-            } else {
-                f64::INFINITY
-            }
-        }
-    };
-    *mu.iter()
-        .min_by(|a, b| target(a).total_cmp(&target(b)))
-        .unwrap_or(&Multiplier {
-            re: f64::NAN,
-            im: f64::NAN,
-        })
-}
-
-/// branches.csv.
-fn branches_csv(d: &Diagram) -> String {
-    let mut s = String::from(
-        "branch,multiplicity,parent,point,parameter,delta_min_um,delta_max_um,delta_rms_um,stable,unstable_multipliers,max_abs_multiplier,residual,corrector_iterations",
-    );
-    for i in 1..=MULTIPLIER_COLUMNS {
-        let _ = write!(s, ",mu{i}_re,mu{i}_im");
-    }
-    s.push('\n');
-    for (bi, b) in d.branches.iter().enumerate() {
-        let parent = b.parent.map_or(String::new(), |p| p.to_string());
-        for (pi, p) in b.points.iter().enumerate() {
-            let _ = writeln!(
-                s,
-                "{bi},{},{parent},{pi},{:.10e},{:.6},{:.6},{:.6},{},{},{:.10e},{:.3e},{}{}",
-                b.multiplicity,
-                p.parameter,
-                p.observable_min * 1e6,
-                p.observable_max * 1e6,
-                p.observable_rms * 1e6,
-                p.stable,
-                p.tests.unstable,
-                p.multipliers.first().map_or(f64::NAN, |m| m.modulus()),
-                p.residual,
-                p.iterations,
-                multiplier_cells(&p.multipliers, MULTIPLIER_COLUMNS)
-            );
-        }
-    }
-    s
-}
-
-/// bifurcation_points.csv.
-fn bifurcations_csv(d: &Diagram) -> String {
-    let mut s = String::from(
-        "branch,kind,multiplicity,parameter,uncertainty,delta_min_um,delta_max_um,critical_mu_re,critical_mu_im,after_point\n",
-    );
-    for (bi, b) in d.branches.iter().enumerate() {
-        for x in &b.bifurcations {
-            let c = critical(x.kind, &x.point.multipliers);
-            let _ = writeln!(
-                s,
-                "{bi},{},{},{:.10e},{:.3e},{:.6},{:.6},{:.10e},{:.10e},{}",
-                x.kind.name(),
-                x.multiplicity,
-                x.parameter,
-                x.uncertainty,
-                x.point.observable_min * 1e6,
-                x.point.observable_max * 1e6,
-                c.re,
-                c.im,
-                x.after_point
-            );
-        }
-    }
-    s
 }
 
 /// Splits a polyline into dashes (for unstable branches): runs of about
@@ -229,7 +201,12 @@ fn dashed(points: &[(f64, f64)], xr: f64, yr: f64) -> Vec<(f64, f64)> {
 
 /// The diagram over the brute-force points: per branch the largest and the
 /// smallest delta over the orbit, stable solid and unstable dashed.
-fn diagram_figure(d: &Diagram, brute: &[(f64, f64)], label: &str, range: (f64, f64)) -> Figure {
+pub(crate) fn diagram_figure(
+    d: &Diagram,
+    brute: &[(f64, f64)],
+    label: &str,
+    range: (f64, f64),
+) -> Figure {
     let mut fig = Figure::new("Periodic orbits: stable solid, unstable dashed")
         .x_label(label)
         .y_label("dynamic transmission error, extremes over the orbit [um]");
@@ -445,7 +422,10 @@ pub fn run_continuation(scenario: &Scenario, args: &ContinuationArgs) -> Result<
     Ok(())
 }
 
-fn write_continuation(
+/// Writes a diagram into `out`: branches.csv, bifurcation_points.csv,
+/// summary.json and continuation.png/.svg (the branches over the
+/// brute-force points `brute`: (parameter, delta [um])).
+pub(crate) fn write_continuation(
     out: &Path,
     d: &Diagram,
     brute: &[(f64, f64)],
@@ -489,12 +469,23 @@ fn write_continuation(
     Ok(())
 }
 
-/// The basin map of `args` (the library call alone; also the benchmark's).
-pub fn compute_basins(scenario: &Scenario, args: &BasinsArgs, progress: bool) -> Result<BasinMap> {
-    let faults = args.faults.faults(scenario)?;
+/// The basin map of `args` (the library call alone; also the benchmark's
+/// and the report's). With `resumable` the finished rows are kept in
+/// `args.out` as they complete ([`BasinStore`]), and an earlier
+/// interrupted run's rows are taken with `args.resume`; the caller removes
+/// the store once the map's files are written.
+/// `faults` replace the ones of `args` (the caller reads those with
+/// `args.faults.faults(scenario)`).
+pub fn compute_basins(
+    scenario: &Scenario,
+    faults: &[geardyn::faults::Fault],
+    args: &BasinsArgs,
+    progress: bool,
+    resumable: bool,
+) -> Result<(BasinMap, Option<BasinStore>)> {
     let setup = orbit_family(
         scenario,
-        &faults,
+        faults,
         None,
         None,
         (args.speed, args.speed * (1.0 + 1e-9)),
@@ -516,34 +507,60 @@ pub fn compute_basins(scenario: &Scenario, args: &BasinsArgs, progress: bool) ->
                 ))),
             }
         };
-    let opts = BasinOptions {
-        grid: args.grid,
-        range_a: pair(&args.delta_um, 1e-6, window[0], "delta-um")?,
-        range_b: pair(&args.rate_m_s, 1.0, window[1], "rate-m-s")?,
-        max_periods: args.max_periods,
-        seed_stride: (args.grid / 20).max(1),
-        ..BasinOptions::default()
-    };
+    let opts = basin_options(
+        args.grid,
+        [
+            pair(&args.delta_um, 1e-6, window[0], "delta-um")?,
+            pair(&args.rate_m_s, 1.0, window[1], "rate-m-s")?,
+        ],
+        args.max_periods,
+    );
     opts.validate()?;
     let bar = progress_bar(args.grid * args.grid, "basins");
     if !progress {
         bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
     }
     let on = || bar.inc(1);
+    // The store of finished rows, for `--resume` (the CLI's own runs only).
+    let (store, done) = if resumable {
+        let key = json!({
+            "scenario": toml::to_string(scenario)?,
+            "faults": faults,
+            "speed_rpm": args.speed,
+            "steps_per_mesh": args.steps_per_mesh,
+            "options": opts,
+        });
+        let (s, rows) = BasinStore::open(&args.out, &key, args.grid, args.resume, args.force)?;
+        let n = rows.iter().flatten().count();
+        if n > 0 {
+            eprintln!(
+                "basins: resuming {}: {n} of {} rows done",
+                args.out.display(),
+                args.grid
+            );
+            bar.inc((n * args.grid) as u64);
+        }
+        (Some(s), rows)
+    } else {
+        (None, Vec::new())
+    };
+    let saved = std::sync::atomic::AtomicUsize::new(0);
+    let on_row = |j: usize, row: &[geardyn::orbits::StartOutcome]| {
+        if let Some(s) = &store {
+            s.save_row(j, row);
+            let n = saved.fetch_add(1, Ordering::SeqCst) + 1;
+            if args.stop_after_rows.is_some_and(|k| n >= k) {
+                interrupt_flag().store(true, Ordering::SeqCst);
+            }
+        }
+    };
     let hooks = BasinHooks {
         on_start: Some(&on),
         cancel: Some(interrupt_flag()),
+        on_row: Some(&on_row),
+        done_rows: store.as_ref().map(|_| done.as_slice()),
     };
-    let fam = &setup.family;
-    let run = || {
-        basins(
-            fam,
-            args.speed,
-            &opts,
-            |s, t, y| [s.sys.delta(t, y), s.sys.delta_rate(t, y)],
-            hooks,
-        )
-    };
+    let run = || gear_basins(&setup, args.speed, &opts, hooks);
     let map = match args.threads {
         Some(n) => rayon::ThreadPoolBuilder::new()
             .num_threads(n.max(1))
@@ -552,64 +569,74 @@ pub fn compute_basins(scenario: &Scenario, args: &BasinsArgs, progress: bool) ->
         None => run()?,
     };
     bar.finish_and_clear();
-    if !map.complete {
-        return Err(Interrupted("interrupted: nothing written".into()).into());
+    if let Some(s) = &store {
+        s.check()?;
     }
-    Ok(map)
+    if !map.complete {
+        return Err(Interrupted(match &store {
+            Some(s) => format!(
+                "interrupted: {} of {} rows kept in {}; continue with the same command and --resume",
+                s.rows_done(),
+                args.grid,
+                args.out.display()
+            ),
+            None => "interrupted: nothing written".into(),
+        })
+        .into());
+    }
+    Ok((map, store))
 }
 
 /// Runs `geardyn basins`.
 pub fn run_basins(scenario: &Scenario, args: &BasinsArgs) -> Result<()> {
     let start = Instant::now();
-    let map = compute_basins(scenario, args, true)?;
+    let (map, store) = compute_basins(scenario, &args.faults.faults(scenario)?, args, true, true)?;
     let elapsed = start.elapsed().as_secs_f64();
-    let g = map.grid;
-    let mut cells = String::from("i,j,delta_um,rate_m_s,attractor,periods\n");
-    for j in 0..g {
-        for i in 0..g {
-            let k = j * g + i;
-            let _ = writeln!(
-                cells,
-                "{i},{j},{:.6},{:.6e},{},{}",
-                map.a[i] * 1e6,
-                map.b[j],
-                map.labels[k],
-                map.periods[k]
-            );
-        }
+    write_basins(&args.out, &map, args.speed, elapsed)?;
+    if let Some(s) = store {
+        s.finish()?;
     }
-    let mut atts = String::from(
-        "attractor,period_mesh_periods,starts,fraction,max_abs_multiplier,delta_min_um,delta_max_um,section_delta_um,section_rate_m_s\n",
+    eprintln!(
+        "basins: {} attractors, {} unresolved starts of {} in {elapsed:.1} s\nwrote {}",
+        map.attractors.len(),
+        map.labels.iter().filter(|&&l| l < 0).count(),
+        map.grid * map.grid,
+        args.out.display()
     );
-    let n = (g * g) as f64;
-    for a in &map.attractors {
-        let join = |f: &dyn Fn(&[f64; 2]) -> f64| {
-            a.points_ab
-                .iter()
-                .map(|p| format!("{:.6}", f(p)))
-                .collect::<Vec<_>>()
-                .join(";")
-        };
-        let _ = writeln!(
-            atts,
-            "{},{},{},{:.6},{:.8},{:.6},{:.6},{},{}",
-            a.label,
-            a.multiplicity,
-            a.starts,
-            a.starts as f64 / n,
-            a.spectral_radius,
-            a.observable_range[0] * 1e6,
-            a.observable_range[1] * 1e6,
-            join(&|p| p[0] * 1e6),
-            join(&|p| p[1])
-        );
-    }
+    Ok(())
+}
+
+/// Writes a basin map into `out`: basins.csv (one row a start: cell,
+/// initial delta and rate, attractor label, periods until captured),
+/// attractors.csv, summary.json and basins.png/.svg.
+pub fn write_basins(out: &Path, map: &BasinMap, speed_rpm: f64, elapsed: f64) -> Result<()> {
+    let g = map.grid;
+    let cells = columns_csv(&[], &basin_columns(map));
+    let (cols, points) = attractor_columns(map);
+    let join = |k: usize, which: usize| -> String {
+        points[k]
+            .iter()
+            .map(|p| num(p[which]))
+            .collect::<Vec<_>>()
+            .join(";")
+    };
+    // The section points (a list per attractor) as the last two cells.
+    let atts: String = columns_csv(&[], &cols)
+        .lines()
+        .enumerate()
+        .map(|(k, l)| {
+            if k == 0 {
+                format!("{l},section_delta_um,section_rate_m_s\n")
+            } else {
+                format!("{l},{},{}\n", join(k - 1, 0), join(k - 1, 1))
+            }
+        })
+        .collect();
     let unresolved = map.labels.iter().filter(|&&l| l < 0).count();
-    let out = &args.out;
     write_atomic(&out.join("basins.csv"), cells.as_bytes())?;
     write_atomic(&out.join("attractors.csv"), atts.as_bytes())?;
     let summary = json!({
-        "speed_rpm": args.speed,
+        "speed_rpm": speed_rpm,
         "grid": g,
         "delta_um": [map.a[0] * 1e6, map.a[g - 1] * 1e6],
         "rate_m_s": [map.b[0], map.b[g - 1]],
@@ -622,13 +649,7 @@ pub fn run_basins(scenario: &Scenario, args: &BasinsArgs) -> Result<()> {
         &out.join("summary.json"),
         serde_json::to_string_pretty(&summary)?.as_bytes(),
     )?;
-    basin_figure(&map, args.speed).save(out.join("basins"))?;
-    eprintln!(
-        "basins: {} attractors, {unresolved} unresolved starts of {} in {elapsed:.1} s\nwrote {}",
-        map.attractors.len(),
-        g * g,
-        out.display()
-    );
+    basin_figure(map, speed_rpm).save(out.join("basins"))?;
     Ok(())
 }
 
@@ -811,10 +832,13 @@ pub fn bench_basins(scenario: &Scenario, args: &BenchBasinsArgs) -> Result<()> {
         steps_per_mesh: None,
         threads: args.threads,
         out: PathBuf::new(),
+        resume: false,
+        force: false,
+        stop_after_rows: None,
         faults: FaultFlags::default(),
     };
     let (c0, t0) = (cpu_seconds(), Instant::now());
-    let map = compute_basins(scenario, &b, false)?;
+    let (map, _) = compute_basins(scenario, &b.faults.faults(scenario)?, &b, false, false)?;
     let wall = t0.elapsed().as_secs_f64();
     let cpu = cpu_seconds().zip(c0).map(|(a, b)| a - b);
     let threads = args.threads.unwrap_or_else(rayon::current_num_threads);
