@@ -108,10 +108,10 @@ pub fn readings(scenario: &Scenario) -> anyhow::Result<Vec<Reading>> {
         unreachable!("the paper's crack growth is a crack")
     };
     let crack_reading = |name: &str, value: &str, area: &str| -> Option<Reading> {
-        let reference = match value {
-            "half_section" => geardyn::faults::CrackReference::HalfSection,
-            _ => geardyn::faults::CrackReference::RootSection,
-        };
+        // The setting's value as the scenario file names it (serde).
+        let reference: geardyn::faults::CrackReference =
+            serde_json::from_value(serde_json::Value::String(value.into()))
+                .expect("a crack_percentage_reference name");
         let c = case6.clone().with_reference(reference);
         (crack_ref.as_str() != Some(value)).then(|| Reading {
             name: name.into(),

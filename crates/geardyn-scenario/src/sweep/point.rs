@@ -382,11 +382,12 @@ impl<'a> PointRunner<'a> {
                 return;
             };
             let params = runner.params(faulty);
-            let models: Vec<GearDynamics> = batch.iter().map(|b| b.1.clone()).collect();
+            let (rows, models): (Vec<PointResult>, Vec<GearDynamics>) =
+                batch.drain(..).map(|(r, m, _)| (r, m)).unzip();
             let rpms: Vec<f64> = models.iter().map(|m| m.pinion_speed_rpm()).collect();
             let cases = run_cases_batched(&models, &rpms, &params);
-            for ((r, model, _), c) in batch.drain(..).zip(cases) {
-                out.push(runner.finish(r, &model, None, c.map(|c| (c, None))));
+            for ((r, model), c) in rows.into_iter().zip(&models).zip(cases) {
+                out.push(runner.finish(r, model, None, c.map(|c| (c, None))));
             }
         };
         for (index, values) in points {

@@ -168,21 +168,33 @@ pub fn run_cases_batched(
 ) -> Vec<Result<CaseResult>> {
     assert_eq!(models.len(), parameters.len(), "one parameter per model");
     let isa = lane_isa();
-    let keys: Vec<usize> = models.iter().map(|m| params.steps_for(m)).collect();
+    let keys: Vec<Option<usize>> = models.iter().map(|m| Some(params.steps_for(m))).collect();
     let mut out = Vec::with_capacity(models.len());
-    let mut i = 0;
-    while i < models.len() {
-        let mut j = i + 1;
-        while j < models.len() && j - i < LANES && keys[j] == keys[i] {
-            j += 1;
-        }
-        match super::lanes::run_group(&models[i..j], &parameters[i..j], None, params, isa) {
+    for r in lane_groups(&keys) {
+        let (ms, ps) = (&models[r.clone()], &parameters[r.clone()]);
+        match super::lanes::run_group(ms, ps, None, params, isa) {
             Some(cases) => out.extend(cases),
-            None => out.extend((i..j).map(|k| run_case(&models[k], parameters[k], None, params))),
+            None => out.extend(r.map(|k| run_case(&models[k], parameters[k], None, params))),
         }
-        i = j;
     }
     out
+}
+
+/// The lane groups of cases whose steps per mesh period are `keys` (`None`:
+/// a model that cannot be built): runs of up to [`LANES`] consecutive cases
+/// with the same count, a case without one a group of its own.
+fn lane_groups(keys: &[Option<usize>]) -> Vec<std::ops::Range<usize>> {
+    let mut groups = Vec::with_capacity(keys.len().div_ceil(LANES));
+    let mut i = 0;
+    while i < keys.len() {
+        let mut j = i + 1;
+        while j < keys.len() && j - i < LANES && keys[i].is_some() && keys[j] == keys[i] {
+            j += 1;
+        }
+        groups.push(i..j);
+        i = j;
+    }
+    groups
 }
 
 /// [`run_case`], and with `keep` the stored record (every `sample_stride`-th
@@ -454,20 +466,10 @@ where
                 .par_iter()
                 .map(|&p| build(p).ok().map(|m| params.steps_for(&m)))
                 .collect();
-            let mut groups = Vec::with_capacity(parameters.len().div_ceil(LANES));
-            let mut i = 0;
-            while i < parameters.len() {
-                let mut j = i + 1;
-                while j < parameters.len()
-                    && j - i < LANES
-                    && keys[i].is_some()
-                    && keys[j] == keys[i]
-                {
-                    j += 1;
-                }
-                groups.push(&parameters[i..j]);
-                i = j;
-            }
+            let groups: Vec<&[f64]> = lane_groups(&keys)
+                .into_iter()
+                .map(|r| &parameters[r])
+                .collect();
             let out: Vec<Option<Vec<Result<CaseResult>>>> = groups
                 .par_iter()
                 .map(|ps| (!hooks.cancelled()).then(|| group(ps)))

@@ -478,11 +478,11 @@ fn crack_reference_note(r: &Results, paper: &[f64]) -> String {
         area(CrackReference::CentreLine),
         area(CrackReference::HalfSection),
         area(CrackReference::RootSection),
-        match first.reference {
-            CrackReference::CentreLine => "centre_line",
-            CrackReference::HalfSection => "half_section",
-            CrackReference::RootSection => "root_section",
-        }
+        // The scenario file's name of the setting (its serde name).
+        serde_json::to_value(first.reference)
+            .ok()
+            .and_then(|v| v.as_str().map(str::to_string))
+            .unwrap_or_default()
     )
 }
 
